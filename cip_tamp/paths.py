@@ -1,0 +1,39 @@
+"""Where the user-editable data lives: ``domains/``, ``skills/``, ``planner/``.
+
+Why one place: in a checkout (or an editable install) the data sits beside the package; in a wheel
+built by ``pip install .`` it is shipped inside the package as ``cip_tamp/_data/``. Everything else
+asks :func:`data_dir` and never guesses paths itself. ``CIP_TAMP_DATA`` overrides both.
+"""
+
+from __future__ import annotations
+
+import os
+from pathlib import Path
+
+_PACKAGE = Path(__file__).resolve().parent
+
+
+def data_root() -> Path:
+    """The folder that holds ``domains/``, ``skills/`` and ``planner/``."""
+    override = os.environ.get("CIP_TAMP_DATA")
+    if override:
+        return Path(override)
+    shipped = _PACKAGE / "_data"
+    return shipped if shipped.is_dir() else _PACKAGE.parent
+
+
+def data_dir(kind: str) -> Path:
+    """``data_dir("domains")`` and friends."""
+    return data_root() / kind
+
+
+def resolve_resource(uri: str, base: Path | None = None) -> Path:
+    """Resolve ``pybullet_data://franka_panda/panda.urdf``, ``data://domains/...`` or a plain path."""
+    if uri.startswith("pybullet_data://"):
+        import pybullet_data
+
+        return Path(pybullet_data.getDataPath()) / uri.removeprefix("pybullet_data://")
+    if uri.startswith("data://"):
+        return data_root() / uri.removeprefix("data://")
+    path = Path(uri)
+    return path if path.is_absolute() or base is None else base / path

@@ -1,0 +1,159 @@
+"""Typed YAML schemas: plain mappings turned into frozen dataclasses, strictly.
+
+Why: every data file a user edits (robots, domains, planner profiles, skills) should fail on load with
+one line that names the file, the field and what was expected -- never later, deep inside physics.
+Unknown keys are rejected (a typo is not silently ignored), missing fields are named, and each
+dataclass validates its own values in ``__post_init__`` through :func:`require`.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import types
+
+from pathlib import Path
+from typing import Any, Literal, TypeVar, Union, get_args, get_origin, get_type_hints
+
+import yaml
+
+from cip_tamp.errors import ConfigError
+
+T = TypeVar("T")
+
+
+class InvalidField(ValueError):
+    """Raised by a dataclass ``__post_init__``; the loader prefixes the file and the field path."""
+
+    def __init__(self, field: str, problem: str) -> None:
+        self.field, self.problem = field, problem
+        super().__init__(f"field '{field}': {problem}")
+
+
+def require(condition: bool, field: str, problem: str) -> None:
+    """Validate one field value inside ``__post_init__``."""
+    if not condition:
+        raise InvalidField(field, problem)
+
+
+def _type_name(tp: Any) -> str:
+    return getattr(tp, "__name__", None) or str(tp).replace("typing.", "")
+
+
+def _convert(value: Any, tp: Any, path: str) -> Any:
+    origin = get_origin(tp)
+    if tp is Any:
+        return value
+    if origin in (Union, types.UnionType):
+        options = get_args(tp)
+        if value is None and type(None) in options:
+            return None
+        errors = []
+        for option in options:
+            if option is type(None):
+                continue
+            try:
+                return _convert(value, option, path)
+            except InvalidField as err:
+                errors.append(err.problem)
+        raise InvalidField(path, " or ".join(errors))
+    if origin is Literal:
+        choices = get_args(tp)
+        if value not in choices:
+            raise InvalidField(path, f"expected one of {list(choices)}, got {value!r}")
+        return value
+    if dataclasses.is_dataclass(tp):
+        if isinstance(value, tp):
+            return value
+        if not isinstance(value, dict):
+            raise InvalidField(path, f"expected a mapping ({tp.__name__}), got {type(value).__name__}")
+        return _build(tp, value, path)
+    if origin is tuple:
+        args = get_args(tp)
+        if not isinstance(value, (list, tuple)):
+            raise InvalidField(path, f"expected a list, got {type(value).__name__}")
+        if len(args) == 2 and args[1] is Ellipsis:
+            return tuple(_convert(v, args[0], f"{path}[{i}]") for i, v in enumerate(value))
+        if len(value) != len(args):
+            raise InvalidField(path, f"expected a list of {len(args)} values, got {len(value)}")
+        return tuple(_convert(v, a, f"{path}[{i}]") for i, (v, a) in enumerate(zip(value, args)))
+    if origin is dict:
+        key_t, val_t = get_args(tp)
+        if not isinstance(value, dict):
+            raise InvalidField(path, f"expected a mapping, got {type(value).__name__}")
+        return {_convert(k, key_t, path): _convert(v, val_t, f"{path}.{k}") for k, v in value.items()}
+    if tp is float:
+        if isinstance(value, bool) or not isinstance(value, (int, float)):
+            raise InvalidField(path, f"expected a number, got {value!r}")
+        return float(value)
+    if tp is int:
+        if isinstance(value, bool) or not isinstance(value, int):
+            raise InvalidField(path, f"expected an integer, got {value!r}")
+        return value
+    if tp is bool:
+        if not isinstance(value, bool):
+            raise InvalidField(path, f"expected true or false, got {value!r}")
+        return value
+    if tp is str:
+        if not isinstance(value, str):
+            raise InvalidField(path, f"expected a string, got {value!r}")
+        return value
+    raise TypeError(f"schema type {_type_name(tp)} at {path} is not supported")  # a programming error
+
+
+def _build(cls: type[T], data: dict[str, Any], prefix: str) -> T:
+    hints = get_type_hints(cls)
+    fields = {f.name: f for f in dataclasses.fields(cls) if f.init}
+    unknown = sorted(set(data) - set(fields))
+    where = f"{prefix}." if prefix else ""
+    if unknown:
+        raise InvalidField(f"{where}{unknown[0]}", f"unknown key; expected one of {sorted(fields)}")
+    kwargs = {}
+    for name, f in fields.items():
+        if name in data:
+            kwargs[name] = _convert(data[name], hints[name], f"{where}{name}")
+        elif f.default is dataclasses.MISSING and f.default_factory is dataclasses.MISSING:
+            raise InvalidField(f"{where}{name}", "missing; this field is required")
+    try:
+        return cls(**kwargs)
+    except InvalidField as err:
+        if prefix and not err.field.startswith(prefix):
+            raise InvalidField(f"{where}{err.field}", err.problem) from None
+        raise
+
+
+def from_dict(cls: type[T], data: Any, source: str = "<dict>") -> T:
+    """Build ``cls`` from a mapping, raising :class:`ConfigError` naming ``source`` and the field."""
+    if not isinstance(data, dict):
+        raise ConfigError(source, "<top>", f"expected a mapping, got {type(data).__name__}")
+    try:
+        return _build(cls, data, "")
+    except InvalidField as err:
+        raise ConfigError(source, err.field, err.problem) from None
+
+
+def load_yaml(cls: type[T], path: str | Path) -> T:
+    """Load one YAML file into ``cls``; every failure is a one-line :class:`ConfigError`."""
+    path = Path(path)
+    try:
+        data = yaml.safe_load(path.read_text())
+    except FileNotFoundError:
+        raise ConfigError(str(path), "<file>", "file not found") from None
+    except yaml.YAMLError as err:
+        mark = getattr(err, "problem_mark", None)
+        where = f" at line {mark.line + 1}" if mark else ""
+        raise ConfigError(str(path), "<file>", f"not valid YAML{where}: {getattr(err, 'problem', err)}") from None
+    return from_dict(cls, data, str(path))
+
+
+def to_dict(obj: Any) -> Any:
+    """The inverse of :func:`from_dict`: tuples become lists so the result dumps as plain YAML/JSON."""
+    if dataclasses.is_dataclass(obj):
+        return {f.name: to_dict(getattr(obj, f.name)) for f in dataclasses.fields(obj)}
+    if isinstance(obj, (list, tuple)):
+        return [to_dict(v) for v in obj]
+    if isinstance(obj, dict):
+        return {k: to_dict(v) for k, v in obj.items()}
+    return obj
+
+
+__all__ = ["InvalidField", "require", "from_dict", "load_yaml", "to_dict"]
