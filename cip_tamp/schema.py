@@ -47,6 +47,9 @@ def _convert(value: Any, tp: Any, path: str) -> Any:
         options = get_args(tp)
         if value is None and type(None) in options:
             return None
+        real = [o for o in options if o is not type(None)]
+        if len(real) == 1:
+            return _convert(value, real[0], path)
         errors = []
         for option in options:
             if option is type(None):
