@@ -10,7 +10,6 @@ from __future__ import annotations
 
 import dataclasses
 import types
-
 from pathlib import Path
 from typing import Any, Literal, TypeVar, Union, get_args, get_origin, get_type_hints
 
@@ -159,4 +158,4 @@ def to_dict(obj: Any) -> Any:
     return obj
 
 
-__all__ = ["InvalidField", "require", "from_dict", "load_yaml", "to_dict"]
+__all__ = ["InvalidField", "from_dict", "load_yaml", "require", "to_dict"]

@@ -146,7 +146,9 @@ def test_second_robot_is_only_yaml():
 def test_malformed_robot_yaml_names_file_and_field(tmp_path, edit, field):
     import yaml
 
-    spec = yaml.safe_load(load_robot_spec("panda").source and open(load_robot_spec("panda").source).read())
+    from pathlib import Path
+
+    spec = yaml.safe_load(Path(load_robot_spec("panda").source).read_text())
     spec.update(edit)
     spec = {k: v for k, v in spec.items() if v is not None}
     path = tmp_path / "bad.yaml"
