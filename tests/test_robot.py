@@ -2,10 +2,13 @@
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import numpy as np
 import pinocchio as pin
 import pybullet as p
 import pytest
+import yaml
 
 from cip_tamp.errors import ConfigError, UnknownNameError
 from cip_tamp.robot import IKConfig, NoIKSolution, RobotModel, load_robot_spec, solve_ik
@@ -144,10 +147,6 @@ def test_second_robot_is_only_yaml():
     ],
 )
 def test_malformed_robot_yaml_names_file_and_field(tmp_path, edit, field):
-    import yaml
-
-    from pathlib import Path
-
     spec = yaml.safe_load(Path(load_robot_spec("panda").source).read_text())
     spec.update(edit)
     spec = {k: v for k, v in spec.items() if v is not None}
