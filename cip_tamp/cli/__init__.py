@@ -1,0 +1,1 @@
+"""Command-line interface: thin, it only parses arguments and calls the library."""

@@ -1,0 +1,49 @@
+"""``cip-tamp``: one sub-command per user task; each lives in its own module and only parses and calls.
+
+Errors the user can fix (bad input, refused files, failed plans) are :class:`CipTampError`s: they are
+printed as one line on stderr and the process exits with code 2. Ctrl-C exits with 130.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from collections.abc import Callable
+
+from cip_tamp import __version__
+from cip_tamp.cli import bench, info
+from cip_tamp.errors import CipTampError
+
+Command = tuple[Callable[[argparse.ArgumentParser], None], Callable[[argparse.Namespace], int]]
+
+COMMANDS: dict[str, tuple[str, Command]] = {
+    "info": ("list the robots and domains this installation knows", (info.add_arguments, info.run)),
+    "bench": ("run a benchmark and print its figures", (bench.add_arguments, bench.run)),
+}
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(prog="cip-tamp", description=__doc__.splitlines()[0].strip("`: "))
+    parser.add_argument("--version", action="version", version=f"cip-tamp {__version__}")
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND", required=True)
+    for name, (summary, (add_arguments, run)) in COMMANDS.items():
+        cmd = sub.add_parser(name, help=summary, description=summary)
+        add_arguments(cmd)
+        cmd.set_defaults(run=run)
+    return parser
+
+
+def main(argv: list[str] | None = None) -> int:
+    args = build_parser().parse_args(argv)
+    try:
+        return args.run(args)
+    except CipTampError as err:
+        print(f"cip-tamp {args.command}: error: {err}", file=sys.stderr)
+        return 2
+    except KeyboardInterrupt:
+        print(f"cip-tamp {args.command}: interrupted", file=sys.stderr)
+        return 130
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,40 @@
+"""The command line as a user meets it: help on every command, one-line errors with exit code 2."""
+
+from __future__ import annotations
+
+import subprocess
+import sys
+
+import pytest
+
+from cip_tamp.cli.main import COMMANDS, main
+
+
+def _cli(*args: str) -> subprocess.CompletedProcess:
+    return subprocess.run([sys.executable, "-m", "cip_tamp.cli.main", *args], capture_output=True, text=True)
+
+
+def test_help_lists_every_command():
+    out = _cli("--help")
+    assert out.returncode == 0
+    for name in COMMANDS:
+        assert name in out.stdout
+
+
+@pytest.mark.parametrize("name", sorted(COMMANDS))
+def test_every_command_has_help(name, capsys):
+    with pytest.raises(SystemExit) as exit_:
+        main([name, "--help"])
+    assert exit_.value.code == 0
+    assert "usage: cip-tamp" in capsys.readouterr().out
+
+
+def test_unknown_benchmark_is_one_line_exit_2():
+    out = _cli("bench", "nosuch")
+    assert out.returncode == 2
+    assert out.stderr.count("\n") == 1 and "unknown benchmark 'nosuch'" in out.stderr
+
+
+def test_info_lists_robots():
+    out = _cli("info")
+    assert out.returncode == 0 and "panda" in out.stdout and "iiwa" in out.stdout
