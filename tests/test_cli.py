@@ -11,7 +11,7 @@ from cip_tamp.cli.main import COMMANDS, main
 
 
 def _cli(*args: str) -> subprocess.CompletedProcess:
-    return subprocess.run([sys.executable, "-m", "cip_tamp.cli.main", *args], capture_output=True, text=True)
+    return subprocess.run([sys.executable, "-m", "cip_tamp.cli.main", *args], capture_output=True, text=True, check=False)
 
 
 def test_help_lists_every_command():
