@@ -1,0 +1,21 @@
+# Door: one cabinet door to learn opening on (no drawer). Same frame conventions and placement
+# reasoning as the kitchen (hinge left, cabinet to the robot's right); sizes and the handle height vary
+# so a skill generalises across doors.
+name: door
+description: A cabinet with one hinged door (door1) held by a magnetic catch.
+objects:
+  - name: cabinet1
+    pose: {x: [0.62, 0.72], y: [-0.20, -0.10], z: [0.08, 0.12], yaw_deg: [-10.0, 10.0]}
+    cabinet:
+      width: [0.28, 0.32]
+      height: 0.30
+      depth: 0.35
+      door:
+        name: door1
+        hinge: left
+        width: [0.31, 0.35]
+        height: [0.32, 0.34]
+        mass: [1.5, 2.5]
+        handle: {shape: box, thickness: 0.02, length: [0.08, 0.12], standoff: 0.04}
+        handle_height: [0.20, 0.26]
+        catch: {angle_deg: 3.0, torque: 10.0}

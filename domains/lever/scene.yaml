@@ -1,0 +1,15 @@
+# Lever: an arm on a horizontal hinge that tips towards the robot by up to 60 deg. The grip sits at
+# 0.30-0.37 m height, 0.5-0.6 m out, where the Panda's horizontal grasps are well conditioned.
+name: lever
+description: A lever (lever1) on a revolute joint; pull it towards the robot.
+objects:
+  - name: base1
+    pose: {x: [0.50, 0.60], y: [-0.05, 0.05], z: 0.0, yaw_deg: [-10.0, 10.0]}
+    lever:
+      name: lever1
+      base_height: 0.15
+      arm_length: [0.18, 0.22]
+      range_deg: [0.0, 60.0]
+      handle: {shape: box, thickness: 0.02, length: 0.08, standoff: 0.03}
+      damping: 0.2
+      friction: [0.1, 0.3]
