@@ -1,0 +1,36 @@
+"""Control: the 13-D variable-impedance OSC action, joint-space tracking, σ, Γ, and β/B."""
+
+from cip_tamp.control.action import (
+    ACTION_DIM,
+    ActionConfig,
+    ActionError,
+    OSCTarget,
+    decode_action,
+    encode_action,
+)
+from cip_tamp.control.dynamics import ArmDynamics, ArmDynamicsModel, ControlTorque
+from cip_tamp.control.gripper import Grasp, GraspController, GripperConfig
+from cip_tamp.control.joint_impedance import JointImpedanceConfig, JointTrajectory, joint_impedance_torque
+from cip_tamp.control.loop import ControlConfig, ControlLoop, StepReport, load_control_config
+from cip_tamp.control.osc import OSCConfig, osc_torque, pose_error
+from cip_tamp.control.safety import SafetyConfig, SafetyCounters, SafetyEnvelope
+from cip_tamp.control.termination import (
+    DomainSuccess,
+    Evidence,
+    FailureConfig,
+    Reason,
+    SuccessConfig,
+    Termination,
+    Verdict,
+    load_success,
+    opening,
+)
+
+__all__ = [
+    "ACTION_DIM", "ActionConfig", "ActionError", "ArmDynamics", "ArmDynamicsModel", "ControlConfig",
+    "ControlLoop", "ControlTorque", "DomainSuccess", "Evidence", "FailureConfig", "Grasp", "GraspController",
+    "GripperConfig", "JointImpedanceConfig", "JointTrajectory", "OSCConfig", "OSCTarget", "Reason",
+    "SafetyConfig", "SafetyCounters", "SafetyEnvelope", "StepReport", "SuccessConfig", "Termination",
+    "Verdict", "decode_action", "encode_action", "joint_impedance_torque", "load_control_config", "load_success",
+    "opening", "osc_torque", "pose_error",
+]

@@ -1,0 +1,15 @@
+# How cip-tamp drives the Panda: the 13-D action's scales, the OSC, the safety envelope σ, Γ and
+# joint-space tracking (schema: cip_tamp/control/loop.py ControlConfig; docs/control.md).
+# Torque limits are the RobotSpec's (../panda.yaml); these are the paper's defaults.
+action: {max_translation: 0.025, max_rotation: 0.25, max_stiffness: 300.0}
+osc: {damping_ratio: 1.0, nullspace_damping: 10.0}
+safety:
+  enabled: true
+  max_stiffness: [300.0, 300.0]
+  torque_rate_limit: 1000.0   # Nm/s, Franka's datasheet
+  sigma1: 0.3
+  sigma2: 0.2
+  nullspace_stiffness: 100.0
+  restoring_stiffness: 400.0
+gripper: {contact_force: 0.5}
+joint_impedance: {stiffness: 400.0, damping_ratio: 1.0}

@@ -1,0 +1,133 @@
+"""Control on plain state: the 13-D action mapping, the OSC and σ against the model, β/B logic, configs."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pinocchio as pin
+import pytest
+
+from cip_tamp.control import (
+    ActionConfig,
+    ActionError,
+    ArmDynamicsModel,
+    ControlConfig,
+    Evidence,
+    FailureConfig,
+    Reason,
+    SafetyConfig,
+    SafetyEnvelope,
+    SuccessConfig,
+    Termination,
+    decode_action,
+    encode_action,
+    load_control_config,
+    osc_torque,
+)
+from cip_tamp.errors import ConfigError
+from cip_tamp.robot import RobotModel, load_robot_spec
+from cip_tamp.schema import from_dict
+
+
+@pytest.fixture(scope="module")
+def panda() -> RobotModel:
+    return RobotModel(load_robot_spec("panda"))
+
+
+@pytest.fixture(scope="module")
+def arm(panda) -> ArmDynamicsModel:
+    return ArmDynamicsModel(panda)
+
+
+def test_action_scales_and_round_trip():
+    X = pin.SE3(pin.exp3(np.array([0.1, -0.2, 0.3])), np.array([0.4, 0.1, 0.3]))
+    a = np.array([1, -1, 0.5, 0, 0, -1, -1, 0, 1, 1, 1, 1, 0.3])
+    t = decode_action(a, X)
+    assert np.allclose(t.X_WD.translation - X.translation, [0.025, -0.025, 0.0125])
+    assert np.isclose(np.linalg.norm(pin.log3(t.X_WD.rotation @ X.rotation.T)), 0.25)
+    assert np.allclose(t.stiffness, [0, 150, 300, 300, 300, 300]) and t.gripper == 0.3
+    assert np.allclose(encode_action(X, t.X_WD, t.kp, t.kr, t.gripper), a)
+    far = pin.SE3(X.rotation, X.translation + np.array([0.1, 0.05, 0.0]))
+    step = encode_action(X, far, t.kp, t.kr, 1.0)[:3]
+    assert np.allclose(step, [1.0, 0.5, 0.0])  # shortened along its direction, not clipped per axis
+    assert np.allclose(decode_action(np.full(13, 5.0), X).stiffness, 300.0)  # clipped to [-1, 1]
+    with pytest.raises(ActionError, match="shape"):
+        decode_action(np.zeros(12), X)
+    with pytest.raises(ActionError, match="non-finite"):
+        decode_action(np.full(13, np.nan), X)
+
+
+def test_dynamics_match_the_robot_model(panda, arm):
+    rng = np.random.default_rng(0)
+    for _ in range(10):
+        q, dq = panda.random_configuration(rng), rng.normal(size=7)
+        dyn = arm.at(q, dq)
+        assert np.allclose(dyn.M, panda.mass_matrix(q)) and np.allclose(dyn.M @ dyn.Minv, np.eye(7))
+        assert np.allclose(dyn.J, panda.jacobian(q)) and np.allclose(dyn.bias, panda.nonlinear_effects(q, dq))
+        assert np.allclose(dyn.X_WT.homogeneous, panda.forward_kinematics(q).homogeneous)
+
+
+def test_osc_accelerates_the_tcp_as_commanded_and_nullspace_leaves_it(arm):
+    """At rest, the TCP acceleration J M⁻¹ τ_task equals K·error per axis (decoupled Λ, diagonal K)."""
+    q = np.array([0.3, -0.5, 0.2, -2.0, 0.1, 1.8, 0.5])
+    dyn = arm.at(q, np.zeros(7))
+    target = decode_action(np.array([0.4, -0.2, 0.6, 0.0, 0.0, 0.0, 0.2, -0.5, 1.0, -1, -1, -1, 0]), dyn.X_WT)
+    cmd = osc_torque(dyn, target)
+    acc = dyn.J @ dyn.Minv @ cmd.task
+    assert np.allclose(acc[:3], target.kp * (target.X_WD.translation - dyn.X_WT.translation), atol=1e-6)
+    tau = np.random.default_rng(1).normal(size=7)
+    assert np.allclose(dyn.J @ dyn.Minv @ cmd.nullspace(tau, dyn.Minv), 0.0, atol=1e-5)
+    assert np.allclose(cmd.bias, arm.at(q, np.zeros(7)).bias)
+
+
+def test_safety_limits_torque_and_rate_and_pushes_off_limits(panda, arm):
+    spec = panda.spec
+    sigma = SafetyEnvelope(spec, SafetyConfig(), dt=1 / 240)
+    q = np.array(spec.home)
+    q[0] = spec.limits.upper[0] - 0.15  # past σ2
+    dyn = arm.at(q, np.zeros(7))
+    sigma.reset(dyn.bias)
+    cmd = osc_torque(dyn, decode_action(np.r_[np.zeros(6), np.ones(6), 0], dyn.X_WT))
+    big = cmd._replace(task=cmd.task + 500.0)
+    tau = sigma.filter(dyn, big)
+    assert np.all(np.abs(tau - dyn.bias) <= 1000.0 / 240 + 1e-9)  # rate limit from gravity
+    assert np.all(np.abs(tau) <= np.array(spec.limits.torque))
+    assert sigma.counters.restoring == 1 and sigma.counters.torque_rate_limited == 1
+    for _ in range(100):  # let the rate limit catch up: the restoring torque pulls joint 1 down
+        tau = sigma.filter(dyn, big)
+    assert (np.linalg.solve(dyn.M, tau - dyn.bias))[0] < 0
+    off = SafetyEnvelope(spec, SafetyConfig(enabled=False), dt=1 / 240)
+    assert np.allclose(off.filter(dyn, big), big.total) and off.counters.total == 0
+
+
+def test_termination_reasons_on_plain_evidence(panda):
+    spec = panda.spec
+    home = np.array(spec.home)
+    f = FailureConfig(contact_lost_steps=3, stuck_steps=4, timeout_steps=50)
+    term = Termination(spec, SuccessConfig("door1", 1.2), f)
+    assert term.update(Evidence(home, 1.3, True, True)).reason is Reason.SUCCESS
+    near = home.copy()
+    near[3] = spec.limits.lower[3] + math.radians(4.0)
+    v = term.update(Evidence(near, 0.1, True, True))
+    assert v.reason is Reason.JOINT_LIMIT and "panda_joint4" in v.detail and v.done and not v.success
+    term.reset()
+    reasons = [term.update(Evidence(home, 0.1, False, False)).reason for _ in range(3)]
+    assert reasons == [Reason.RUNNING, Reason.RUNNING, Reason.CONTACT_LOST]
+    term.reset()
+    reasons = [term.update(Evidence(home, 0.1 + 1e-4 * i, True, True)).reason for i in range(4)]
+    assert reasons[-1] is Reason.STUCK and reasons[:3] == [Reason.RUNNING] * 3
+    term.reset()
+    moving = [term.update(Evidence(home, 0.01 * i, True, True)).reason for i in range(49)]
+    assert set(moving) == {Reason.RUNNING}
+    assert term.update(Evidence(home, 0.5, True, True)).reason is Reason.TIMEOUT
+
+
+def test_control_config_loads_and_rejects_bad_values():
+    cfg = load_control_config("panda")
+    assert cfg.safety.sigma1 == 0.3 and cfg.safety.sigma2 == 0.2 and cfg.action == ActionConfig()
+    assert load_control_config("no-such-robot") == ControlConfig()
+    with pytest.raises(ConfigError, match="safety.sigma1.*sigma1 > sigma2"):
+        from_dict(ControlConfig, {"safety": {"sigma1": 0.1}}, "x.yaml")
+    with pytest.raises(ConfigError, match="action.max_translatoin.*unknown key"):
+        from_dict(ControlConfig, {"action": {"max_translatoin": 0.1}}, "x.yaml")
