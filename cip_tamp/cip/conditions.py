@@ -1,0 +1,45 @@
+"""Tests on an articulated object's joint, shared by predicates (grounding) and skills (success β).
+
+Why one type: "the drawer is open" for the planner and "open_drawer succeeded" for the executor are
+the same kind of check -- the joint is past some fraction of its travel from closed (0) to open (1) --
+so they are written, validated and evaluated the same way.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from cip_tamp.schema import require
+
+
+@dataclass(frozen=True)
+class JointFraction:
+    """Holds when the joint's fraction of travel is ``>= at_least`` and/or ``<= at_most``."""
+
+    at_least: float | None = None
+    at_most: float | None = None
+
+    def __post_init__(self) -> None:
+        require(self.at_least is not None or self.at_most is not None, "at_least",
+                "give at_least and/or at_most (fractions of travel, 0 = closed, 1 = open)")
+        for name in ("at_least", "at_most"):
+            v = getattr(self, name)
+            require(v is None or 0.0 <= v <= 1.0, name, f"expected a fraction in [0, 1], got {v}")
+        if self.at_least is not None and self.at_most is not None:
+            require(self.at_least <= self.at_most, "at_most", "must not be below at_least (empty band)")
+
+    def __call__(self, fraction: float) -> bool:
+        low = self.at_least is None or fraction >= self.at_least
+        return low and (self.at_most is None or fraction <= self.at_most)
+
+    def __str__(self) -> str:
+        parts = ([f">= {self.at_least:g}"] if self.at_least is not None else []) + (
+            [f"<= {self.at_most:g}"] if self.at_most is not None else [])
+        return "joint fraction " + " and ".join(parts)
+
+
+def travel_fraction(position: float, closed: float, open_: float) -> float:
+    """Fraction of travel of ``position`` from ``closed`` (0) to ``open_`` (1); either direction works."""
+    if open_ == closed:
+        raise ValueError(f"joint range is empty (closed = open = {closed})")
+    return (position - closed) / (open_ - closed)

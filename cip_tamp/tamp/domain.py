@@ -1,0 +1,165 @@
+"""The planning domain: types and predicates from ``domains/<name>/domain.pddl``, and how each
+predicate is grounded from the world, from ``domains/<name>/predicates.yaml``.
+
+Why two files: ``domain.pddl`` is plain PDDL any planner user can read (it has no actions -- those are
+compiled from the registered skills), and the grounding tests are data next to it, so a new domain
+needs no code. Every predicate must declare a test; a joint test applies to one-argument predicates.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+
+import yaml
+
+from cip_tamp.cip.conditions import JointFraction
+from cip_tamp.errors import CipTampError, ConfigError, UnknownNameError
+from cip_tamp.paths import data_dir
+from cip_tamp.pddl import PddlSyntaxError, SExpr, SList, Sym, read_sexpr, typed_list
+from cip_tamp.schema import from_dict, require
+
+ROOT_TYPE = "object"
+
+
+@dataclass(frozen=True)
+class PredicateTest:
+    """How a predicate is grounded: a ``joint`` test on its one object, or ``static`` (a relation the
+    scene lists, e.g. ``(blocks door1 drawer1)``)."""
+
+    joint: JointFraction | None = None
+    static: bool = False
+
+    def __post_init__(self) -> None:
+        require((self.joint is not None) != self.static, "joint", "give exactly one of 'joint: {...}' or 'static: true'")
+
+
+@dataclass(frozen=True)
+class PlanningDomain:
+    """Types (name → parent), predicates (name → typed parameters) and their grounding tests."""
+
+    name: str
+    types: dict[str, str]
+    predicates: dict[str, tuple[tuple[str, str], ...]]
+    tests: dict[str, PredicateTest]
+    source: str = ""
+
+    def ancestors(self, type_name: str) -> list[str]:
+        """``type_name`` and its parents up to ``object``."""
+        chain = [type_name]
+        while chain[-1] != ROOT_TYPE:
+            chain.append(self.types[chain[-1]])
+        return chain
+
+    def is_a(self, type_name: str, parent: str) -> bool:
+        return parent in self.ancestors(type_name)
+
+    def check_type(self, type_name: str) -> None:
+        if type_name != ROOT_TYPE and type_name not in self.types:
+            raise UnknownNameError("type", type_name, [ROOT_TYPE, *self.types])
+
+    def check_predicate(self, name: str, arity: int) -> None:
+        if name not in self.predicates:
+            raise UnknownNameError("predicate", name, list(self.predicates))
+        expected = len(self.predicates[name])
+        if arity != expected:
+            raise PlanningDomainError(self.name, f"predicate '{name}' takes {expected} argument(s), got {arity}")
+
+    @property
+    def static_predicates(self) -> set[str]:
+        return {p for p, t in self.tests.items() if t.static}
+
+
+class PlanningDomainError(CipTampError):
+    """``domain.pddl`` is wrong, or something (a skill, a goal) does not fit the domain."""
+
+    def __init__(self, source: str, problem: str) -> None:
+        self.source, self.problem = source, problem
+        super().__init__(f"{source}: {problem}")
+
+
+def _section(node: SExpr, keyword: str) -> SList | None:
+    if isinstance(node, SList) and node.items and isinstance(node.items[0], Sym) and node.items[0].text == keyword:
+        return node
+    return None
+
+
+def parse_domain_pddl(text: str) -> tuple[str, dict[str, str], dict[str, tuple[tuple[str, str], ...]]]:
+    """``(define (domain NAME) (:requirements ...) (:types ...) (:predicates ...))`` → name, types, predicates."""
+    root = read_sexpr(text)
+    if not (isinstance(root, SList) and _section(root, "define") and len(root.items) >= 2):
+        raise PddlSyntaxError(text, root.pos, "expected (define (domain NAME) ...)")
+    head = _section(root.items[1], "domain")
+    if head is None or len(head.items) != 2 or not isinstance(head.items[1], Sym):
+        raise PddlSyntaxError(text, root.items[1].pos, "expected (domain NAME)")
+    types: dict[str, str] = {}
+    predicates: dict[str, tuple[tuple[str, str], ...]] = {}
+    for node in root.items[2:]:
+        if _section(node, ":requirements"):
+            continue
+        if section := _section(node, ":types"):
+            types.update(typed_list(text, section.items[1:], variables=False))
+        elif section := _section(node, ":predicates"):
+            for pred in section.items[1:]:
+                if not isinstance(pred, SList) or not pred.items or not isinstance(pred.items[0], Sym):
+                    raise PddlSyntaxError(text, pred.pos, "expected a predicate like (open ?o - articulated)")
+                predicates[pred.items[0].text] = typed_list(text, pred.items[1:])
+        else:
+            raise PddlSyntaxError(text, node.pos, "only :requirements, :types and :predicates belong here; "
+                                                  "actions are compiled from the registered skills")
+    for parent in set(types.values()) - set(types) - {ROOT_TYPE}:
+        types[parent] = ROOT_TYPE  # PDDL: a type used only as a parent is implicitly an object type
+    return head.items[1].text, types, predicates
+
+
+def _check_types(source: str, types: dict[str, str], predicates: dict[str, tuple[tuple[str, str], ...]]) -> None:
+    known = {ROOT_TYPE, *types}
+    for child, parent in types.items():
+        seen = {child}
+        while parent != ROOT_TYPE:
+            if parent in seen:
+                raise PlanningDomainError(source, f"type '{child}' is its own ancestor")
+            seen.add(parent)
+            parent = types[parent]
+    for pred, params in predicates.items():
+        for var, type_name in params:
+            if type_name not in known:
+                raise UnknownNameError("type", f"{type_name} (predicate {pred} ?{var})", sorted(known))
+
+
+def domains_dir() -> Path:
+    return data_dir("domains")
+
+
+def available_planning_domains() -> list[str]:
+    return sorted(p.parent.name for p in domains_dir().glob("*/domain.pddl"))
+
+
+def load_planning_domain(name_or_folder: str | Path) -> PlanningDomain:
+    """A domain by name (``kitchen``) or by folder holding ``domain.pddl`` and ``predicates.yaml``."""
+    folder = Path(name_or_folder)
+    if not (folder / "domain.pddl").exists():
+        folder = domains_dir() / str(name_or_folder)
+        if not (folder / "domain.pddl").exists():
+            raise UnknownNameError("domain", str(name_or_folder), available_planning_domains())
+    pddl_path, tests_path = folder / "domain.pddl", folder / "predicates.yaml"
+    try:
+        name, types, predicates = parse_domain_pddl(pddl_path.read_text())
+    except PddlSyntaxError as err:
+        raise PlanningDomainError(str(pddl_path), str(err)) from None
+    _check_types(str(pddl_path), types, predicates)
+    if not tests_path.exists():
+        raise PlanningDomainError(str(tests_path), "missing; every predicate needs a grounding test")
+    raw = yaml.safe_load(tests_path.read_text()) or {}
+    if not isinstance(raw, dict):
+        raise ConfigError(str(tests_path), "<top>", "expected a mapping: predicate name -> test")
+    tests = {p: from_dict(PredicateTest, t, f"{tests_path} ({p})") for p, t in raw.items()}
+    for pred in tests:
+        if pred not in predicates:
+            raise ConfigError(str(tests_path), pred, f"not a predicate of domain.pddl ({sorted(predicates)})")
+    for pred, params in predicates.items():
+        if pred not in tests:
+            raise ConfigError(str(tests_path), pred, "missing; declare how this predicate is grounded")
+        if tests[pred].joint is not None and len(params) != 1:
+            raise ConfigError(str(tests_path), pred, "a joint test needs a one-argument predicate")
+    return PlanningDomain(name, types, predicates, tests, str(folder))

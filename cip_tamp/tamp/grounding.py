@@ -1,0 +1,126 @@
+"""The initial state, computed from the world by each predicate's declared test -- never typed in.
+
+Why a small read-only :class:`WorldView`: grounding needs only object names and types, each object's
+joint position and range, and the scene's static relations. The PyBullet world, the planning scene or
+a plain :class:`WorldSnapshot` (tests, benchmarks, a real robot's state estimate) can all provide that,
+and the executor re-grounds after each step with the same code.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterable, Mapping
+from dataclasses import dataclass, field
+from typing import Protocol
+
+from cip_tamp.cip.conditions import travel_fraction
+from cip_tamp.errors import CipTampError, UnknownNameError
+from cip_tamp.tamp.domain import PlanningDomain
+
+Fact = tuple[str, ...]  # ("open", "door1"), ("blocks", "door1", "drawer1")
+
+
+class WorldView(Protocol):
+    """What grounding reads from a world; all of it read-only."""
+
+    def object_types(self) -> Mapping[str, str]:
+        """PDDL object name → its domain type (``{"door1": "door", "drawer1": "drawer"}``)."""
+        ...
+
+    def joint_position(self, obj: str) -> float:
+        """The object's joint position now (rad or m)."""
+        ...
+
+    def joint_range(self, obj: str) -> tuple[float, float]:
+        """The joint positions at the object's ``(closed, open)`` ends (either order)."""
+        ...
+
+    def relations(self) -> Iterable[Fact]:
+        """Static facts the scene declares, e.g. ``("blocks", "door1", "drawer1")``."""
+        ...
+
+
+@dataclass(frozen=True)
+class ArticulatedObject:
+    """One object of a :class:`WorldSnapshot`: its type, joint position and ``(closed, open)`` ends."""
+
+    type: str
+    position: float
+    closed: float
+    open: float
+
+
+@dataclass(frozen=True)
+class WorldSnapshot:
+    """A :class:`WorldView` held in memory: a state estimate, a test fixture, a generated benchmark."""
+
+    objects: dict[str, ArticulatedObject]
+    static: tuple[Fact, ...] = field(default=())
+
+    def object_types(self) -> Mapping[str, str]:
+        return {name: o.type for name, o in self.objects.items()}
+
+    def _get(self, obj: str) -> ArticulatedObject:
+        if obj not in self.objects:
+            raise UnknownNameError("object", obj, list(self.objects))
+        return self.objects[obj]
+
+    def joint_position(self, obj: str) -> float:
+        return self._get(obj).position
+
+    def joint_range(self, obj: str) -> tuple[float, float]:
+        o = self._get(obj)
+        return o.closed, o.open
+
+    def relations(self) -> Iterable[Fact]:
+        return self.static
+
+
+class GroundingError(CipTampError):
+    """The world does not fit the domain (unknown type, a relation naming an unknown object, ...)."""
+
+
+@dataclass(frozen=True)
+class GroundedState:
+    """Objects with their types and the facts true now (everything else is false: closed world)."""
+
+    objects: dict[str, str]
+    facts: frozenset[Fact]
+
+    def holds(self, *fact: str) -> bool:
+        return tuple(fact) in self.facts
+
+
+def ground(domain: PlanningDomain, world: WorldView) -> GroundedState:
+    """Evaluate every predicate's test on ``world``: joint tests per object, static facts as listed."""
+    objects = dict(world.object_types())
+    for name, type_name in objects.items():
+        if type_name not in domain.types:
+            raise GroundingError(f"object '{name}' has type '{type_name}', which domain '{domain.name}' "
+                                 f"does not declare (types: {', '.join(sorted(domain.types))})")
+    facts: set[Fact] = set()
+    for pred, test in domain.tests.items():
+        if test.joint is None:
+            continue
+        ((_, param_type),) = domain.predicates[pred]
+        for name, type_name in objects.items():
+            if domain.is_a(type_name, param_type):
+                closed, open_ = world.joint_range(name)
+                if test.joint(travel_fraction(world.joint_position(name), closed, open_)):
+                    facts.add((pred, name))
+    for fact in world.relations():
+        pred, *args = fact
+        if pred not in domain.static_predicates:
+            raise GroundingError(f"the scene lists {_show(fact)}, but '{pred}' is not a static predicate of "
+                                 f"domain '{domain.name}' ({', '.join(sorted(domain.static_predicates)) or 'none'})")
+        domain.check_predicate(pred, len(args))
+        for arg, (_, param_type) in zip(args, domain.predicates[pred]):
+            if arg not in objects:
+                raise UnknownNameError("object", f"{arg} (in {_show(fact)})", list(objects))
+            if not domain.is_a(objects[arg], param_type):
+                raise GroundingError(f"{_show(fact)}: '{arg}' is a {objects[arg]}, not a {param_type}")
+        facts.add(tuple(fact))
+    return GroundedState(objects, frozenset(facts))
+
+
+def _show(fact: Fact) -> str:
+    return f"({' '.join(fact)})"

@@ -1,0 +1,3 @@
+# How each predicate of domain.pddl is grounded from the world (fractions of joint travel, 0 = closed).
+open: {joint: {at_least: 0.8}}
+closed: {joint: {at_most: 0.05}}

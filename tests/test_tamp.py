@@ -1,0 +1,181 @@
+"""Planning: domains, grounding from the world, Fast Downward / pyperplan plans, every bad-input error."""
+
+from __future__ import annotations
+
+import math
+
+import pytest
+from skill_fixtures import open_door, open_drawer, spec, write_kitchen_skills
+
+from cip_tamp.cip import Skill
+from cip_tamp.errors import UnknownNameError
+from cip_tamp.scene.domain import load_domain
+from cip_tamp.tamp import (
+    ArticulatedObject,
+    GoalError,
+    MissingSkillError,
+    SkillLibrary,
+    TaskPlannerProfile,
+    UnreachableGoalError,
+    WorldSnapshot,
+    ground,
+    load_planning_domain,
+    parse_goal,
+    plan_task,
+    read_problem_file,
+)
+from cip_tamp.tamp.compile import TypeMismatchError, build_problem
+from cip_tamp.tamp.domain import available_planning_domains
+from cip_tamp.tamp.grounding import GroundingError
+from cip_tamp.tamp.scene_view import SceneView
+
+DOOR_OPEN = math.radians(105)
+
+
+@pytest.fixture(scope="module")
+def kitchen():
+    return load_planning_domain("kitchen")
+
+
+@pytest.fixture(scope="module")
+def library(tmp_path_factory):
+    return SkillLibrary.load(write_kitchen_skills(tmp_path_factory.mktemp("skills")))
+
+
+def world(door: float = 0.0, drawer: float = 0.0) -> WorldSnapshot:
+    """The kitchen at door angle ``door`` (rad) and drawer extension ``drawer`` (m)."""
+    return WorldSnapshot({"door1": ArticulatedObject("door", door, 0.0, DOOR_OPEN),
+                          "drawer1": ArticulatedObject("drawer", drawer, 0.0, 0.25)},
+                         (("blocks", "door1", "drawer1"),))
+
+
+def steps(plan) -> list[str]:
+    return [str(s) for s in plan.steps]
+
+
+def test_every_domain_loads():
+    assert available_planning_domains() == ["door", "drawer", "kitchen", "lever", "slide"]
+    for name in available_planning_domains():
+        domain = load_planning_domain(name)
+        assert set(domain.tests) == set(domain.predicates) and domain.types["articulated"] == "object"
+
+
+def test_grounding_uses_the_declared_tests(kitchen):
+    assert ground(kitchen, world()).facts == {("closed", "door1"), ("closed", "drawer1"), ("blocks", "door1", "drawer1")}
+    ajar = ground(kitchen, world(door=0.5 * DOOR_OPEN)).facts
+    assert ("open", "door1") not in ajar and ("closed", "door1") not in ajar
+    assert ground(kitchen, world(door=0.9 * DOOR_OPEN)).holds("open", "door1")
+
+
+def test_grounding_from_the_scene_and_the_pybullet_world(kitchen):
+    from cip_tamp.world.world import World
+
+    domain = load_domain("kitchen")
+    view = SceneView(domain, domain.sample_scene(0))
+    assert ground(kitchen, view).facts == ground(kitchen, world()).facts
+    with World.from_domain("kitchen", seed=0) as sim:
+        sim.object("cabinet1").set_joint(sim.scene.part("door1")[1].joint, 0.9 * DOOR_OPEN)
+        assert ground(kitchen, SceneView.from_world(sim)).holds("open", "door1")
+
+
+@pytest.mark.parametrize("engine", ["fast-downward", "pyperplan"])
+def test_kitchen_plan_door_then_drawer(kitchen, library, engine):
+    plan = plan_task(kitchen, library, world(), parse_goal("(open drawer1)"), TaskPlannerProfile((engine,)))
+    assert plan.engine == engine and steps(plan) == ["open_door door1", "open_drawer drawer1"]
+    assert plan.steps[1].binding == {"o": "drawer1"}
+
+
+def test_kitchen_plan_with_the_door_already_open(kitchen, library):
+    plan = plan_task(kitchen, library, world(door=DOOR_OPEN), parse_goal("(open drawer1)"))
+    assert steps(plan) == ["open_drawer drawer1"]
+
+
+def test_goal_that_already_holds_gives_an_empty_plan(kitchen, library):
+    assert steps(plan_task(kitchen, library, world(drawer=0.25), parse_goal("(and (open drawer1))"))) == []
+
+
+def test_quantified_goal_over_a_generated_scene(kitchen, library):
+    objects = {f"door{i}": ArticulatedObject("door", 0.0, 0.0, DOOR_OPEN) for i in range(2)}
+    objects |= {f"drawer{i}": ArticulatedObject("drawer", 0.0, 0.0, 0.25) for i in range(4)}
+    relations = tuple(("blocks", f"door{i // 2}", f"drawer{i}") for i in range(4))
+    plan = plan_task(kitchen, library, WorldSnapshot(objects, relations),
+                     parse_goal("(and (open drawer3) (forall (?d - drawer) (imply (blocks door0 ?d) (open ?d))))"))
+    done = steps(plan)
+    assert sorted(done) == ["open_door door0", "open_door door1", "open_drawer drawer0", "open_drawer drawer1",
+                            "open_drawer drawer3"]
+    assert done.index("open_door door1") < done.index("open_drawer drawer3")
+
+
+def test_build_problem_is_inspectable(kitchen, library):
+    state = ground(kitchen, world())
+    problem = build_problem(kitchen, library, state, parse_goal("(open drawer1)"))
+    assert sorted(a.name for a in problem.actions) == ["open_door", "open_drawer"]
+    assert {str(o) for o in problem.all_objects} == {"door1", "drawer1"}
+
+
+# --- bad input: one line each ----------------------------------------------------------------------
+
+
+@pytest.mark.parametrize(("goal", "where"), [
+    ("(open drawer1", "column 1 .* never closed"),
+    ("(open drawer1))", "column 15 .* unexpected '\\)'"),
+    ("open drawer1", "column 1 .*expected '\\('"),
+    ("(not (open drawer1) (open door1))", "'not' takes one argument"),
+    ("", "empty"),
+])
+def test_malformed_goal_says_where(goal, where):
+    with pytest.raises(GoalError, match=where) as err:
+        parse_goal(goal)
+    assert "\n" not in str(err.value)
+
+
+def test_unknown_predicate_and_object_list_the_known_ones(kitchen, library):
+    with pytest.raises(UnknownNameError, match=r"unknown predicate 'opened'; known: blocks, closed, open\. "
+                                               r"Did you mean 'open'"):
+        plan_task(kitchen, library, world(), parse_goal("(opened drawer1)"))
+    with pytest.raises(UnknownNameError, match=r"unknown object in goal 'drawer2'; known: door1, drawer1"):
+        plan_task(kitchen, library, world(), parse_goal("(and (open door1) (open drawer2))"))
+    with pytest.raises(TypeMismatchError, match="'drawer1' is a drawer, but \\?d of 'blocks' must be a door"):
+        plan_task(kitchen, library, world(), parse_goal("(blocks drawer1 door1)"))
+
+
+def test_unreachable_goal_names_the_facts(kitchen):
+    stuck_door = spec("open_door", "door", ("(open ?o)",))  # needs its own effect: never applies
+    drawer_only = SkillLibrary([Skill(open_drawer()), Skill(stuck_door)])
+    with pytest.raises(UnreachableGoalError, match=r"unreachable goal fact\(s\) \(open drawer1\) ") as err:
+        plan_task(kitchen, drawer_only, world(), parse_goal("(and (open drawer1) (closed door1))"))
+    assert err.value.facts == ["(open drawer1)"]
+    with pytest.raises(UnreachableGoalError, match=r"\(not \(blocks door1 drawer1\)\)"):
+        plan_task(kitchen, drawer_only, world(), parse_goal("(not (blocks door1 drawer1))"))
+
+
+def test_missing_skill(kitchen):
+    with pytest.raises(MissingSkillError, match="none of the skills for domain 'kitchen' \\(open_door\\) adds "
+                                                "\\(open drawer1\\)"):
+        plan_task(kitchen, SkillLibrary([Skill(open_door())]),
+                  world(), parse_goal("(open drawer1)"))
+    with pytest.raises(MissingSkillError, match="\\(none\\)"):
+        plan_task(kitchen, SkillLibrary(), world(), parse_goal("(open door1)"))
+
+
+def test_a_skill_with_an_unknown_predicate_is_refused(kitchen, library):
+    bad = Skill(spec("open_door", "door", ("(not (opn ?o))",)))
+    with pytest.raises(UnknownNameError, match="unknown predicate 'opn'"):
+        plan_task(kitchen, SkillLibrary([bad]), world(), parse_goal("(open door1)"))
+
+
+def test_world_that_does_not_fit_the_domain(kitchen, library):
+    odd = WorldSnapshot({"tap1": ArticulatedObject("tap", 0.0, 0.0, 1.0)})
+    with pytest.raises(GroundingError, match="type 'tap', which domain 'kitchen' does not declare"):
+        plan_task(kitchen, library, odd, parse_goal("(open tap1)"))
+
+
+def test_problem_file(tmp_path):
+    good = tmp_path / "p.pddl"
+    good.write_text("(define (problem p) (:domain kitchen)\n  (:goal (and (open drawer1))))")
+    domain, goal = read_problem_file(good)
+    assert domain == "kitchen" and str(goal.args[0]) == "(open drawer1)"
+    bad = tmp_path / "bad.pddl"
+    bad.write_text("(define (problem p) (:domain kitchen)\n (:init (open door1)) (:goal (open drawer1)))")
+    with pytest.raises(GoalError, match="line 2, column 2 .*remove :init"):
+        read_problem_file(bad)
