@@ -1,0 +1,172 @@
+"""Head and tail of a skill: transit to a pre-grasp, a straight approach, and the retreat after it.
+
+Why straight lines near the object: the last centimetres before a grasp (and the first after
+release) must move along the approach axis, or the fingers sweep into the handle; a sampling planner
+gives no such guarantee, so those stretches are IK along a Cartesian line, checked like any motion.
+The tail of one skill plans straight into the head of the next (stitching) or back home.
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Iterator
+from dataclasses import dataclass, replace
+
+import numpy as np
+import pinocchio as pin
+
+from cip_tamp.motion.errors import (
+    ApproachBlocked,
+    Evidence,
+    GoalInCollision,
+    GoalUnreachable,
+    MotionPlanningError,
+)
+from cip_tamp.motion.ompl_planner import JointPath, plan_joint_path
+from cip_tamp.motion.planning_scene import PlanningScene
+from cip_tamp.motion.profile import PlannerProfile
+from cip_tamp.motion.resolution import motion_steps
+from cip_tamp.motion.timing import Trajectory, time_parameterize
+from cip_tamp.robot import IKConfig, IKSolution, NoIKSolution, solve_ik
+
+
+@dataclass(frozen=True)
+class HeadPlan:
+    """Transit from the current configuration to the pre-grasp, then the straight approach to the grasp."""
+
+    transit: Trajectory
+    approach: Trajectory
+    path: JointPath
+    q_pregrasp: np.ndarray
+    q_grasp: np.ndarray
+
+
+@dataclass(frozen=True)
+class TailPlan:
+    """Retreat along the approach axis, then a transit home or to the next skill's pre-grasp (``next_head``)."""
+
+    retreat: Trajectory
+    transit: Trajectory
+    q_end: np.ndarray
+    next_head: HeadPlan | None = None
+
+
+def handle_grasp(X_WH: pin.SE3, roll: float = 0.0, tilt: float = 0.0) -> pin.SE3:
+    """A grasp on a handle (frame of :mod:`cip_tamp.scene.handles`: bar along z, surface at +x): the
+    approach axis (TCP z) points into the surface and the fingers close across the bar; ``tilt`` turns
+    the approach about the bar (a horizontal approach to a horizontal bar sits at the Panda's wrist
+    limits), ``roll`` turns the hand about the approach axis (π gives the mirrored wrist)."""
+    R_HG = np.array([[0.0, 0.0, 1.0], [0.0, -1.0, 0.0], [1.0, 0.0, 0.0]])
+    return (X_WH * pin.SE3(pin.utils.rpyToMatrix(0.0, 0.0, tilt), np.zeros(3)) * pin.SE3(R_HG, np.zeros(3))
+            * pin.SE3(pin.utils.rpyToMatrix(0.0, 0.0, roll), np.zeros(3)))
+
+
+def _time(scene: PlanningScene, profile: PlannerProfile, waypoints: np.ndarray) -> Trajectory:
+    limits = scene.robot.spec.limits
+    acc = np.asarray(limits.acceleration or limits.velocity) * profile.timing.acceleration_scale
+    return time_parameterize(waypoints, np.asarray(limits.velocity) * profile.timing.velocity_scale, acc)
+
+
+def _axis(profile: PlannerProfile) -> np.ndarray:
+    a = np.asarray(profile.approach.approach_axis, dtype=float)
+    return a / np.linalg.norm(a)
+
+
+def _blocked(evidence: Evidence, t0: float, detail: str, pairs: tuple = ()) -> ApproachBlocked:
+    return ApproachBlocked(replace(evidence, elapsed_s=time.perf_counter() - t0, colliding_pairs=pairs), detail)
+
+
+def _cartesian_line(scene: PlanningScene, q0: np.ndarray, X_WG0: pin.SE3, offset_G: np.ndarray,
+                    profile: PlannerProfile, allowed: frozenset[str], evidence: Evidence) -> np.ndarray:
+    """Joint waypoints moving the TCP from ``X_WG0`` by ``offset_G`` (gripper frame) in a straight line.
+
+    Each IK point is seeded from the last; a jump or a collision (outside ``allowed`` scene links) on
+    the densely interpolated joint motion raises :class:`ApproachBlocked`.
+    """
+    t0, cfg = time.perf_counter(), profile.approach
+    n = max(1, int(np.ceil(np.linalg.norm(offset_G) / cfg.cartesian_step)))
+    ik = IKConfig(restarts=1, solutions=1)
+    waypoints, q = [q0], q0
+    for k in range(1, n + 1):
+        X_WG = X_WG0 * pin.SE3(np.eye(3), offset_G * k / n)
+        try:
+            q_next = solve_ik(scene.robot, X_WG, q, config=ik)[0].q
+        except NoIKSolution:
+            raise _blocked(evidence, t0, f"IK failed {k}/{n} along the line") from None
+        if np.max(np.abs(q_next - q)) > cfg.max_joint_step:
+            raise _blocked(evidence, t0, f"joint jump of {np.max(np.abs(q_next - q)):.2f} rad along the line")
+        steps = motion_steps(q, q_next, scene.lever_arms, scene.config.max_motion_between_checks)
+        states = q + (np.arange(1, steps + 1) / steps)[:, None] * (q_next - q)
+        if scene.checker.any_in_collision(states):  # rare: only then look at which pairs, and allow some
+            for state in states:
+                pairs = scene.colliding_pairs(state, allowed)
+                if pairs:
+                    raise _blocked(evidence, t0, f"collision {k}/{n} along the line", tuple(pairs))
+        waypoints.append(q_next)
+        q = q_next
+    return np.array(waypoints)
+
+
+def _ik_candidates(scene: PlanningScene, X_WT: pin.SE3, q_seed: np.ndarray, profile: PlannerProfile, seed: int,
+                   evidence) -> Iterator[IKSolution]:
+    """The IK solution nearest the seed first (usually enough, and cheap), then up to ``ik_attempts``
+    ranked ones from random restarts -- computed only if the first is unusable."""
+    try:
+        first = solve_ik(scene.robot, X_WT, q_seed, config=IKConfig(solutions=1, seed=seed))[0]
+    except NoIKSolution as err:
+        raise GoalUnreachable(evidence("ik"), str(err)) from None
+    yield first
+    for sol in solve_ik(scene.robot, X_WT, q_seed, config=IKConfig(solutions=profile.ik_attempts, seed=seed + 1)):
+        if np.max(np.abs(sol.q - first.q)) > 1e-3:
+            yield sol
+
+
+def plan_head(scene: PlanningScene, q_current: np.ndarray, X_WG: pin.SE3, profile: PlannerProfile,
+              allowed_contact: frozenset[str] = frozenset(), seed: int = 0) -> HeadPlan:
+    """Plan current → pre-grasp (backed off along the approach axis) → straight approach to ``X_WG``.
+
+    Ranked IK solutions of the pre-grasp are tried in turn; the last failure is raised if none works.
+    ``allowed_contact`` names scene links (``object/link``) the approach may touch (e.g. the handle).
+    """
+    t0 = time.perf_counter()
+    q_current = np.asarray(q_current, dtype=float)
+    d = profile.approach.pre_grasp_distance * _axis(profile)
+    X_WP = X_WG * pin.SE3(np.eye(3), -d)
+
+    def evidence(check: str, status: str = "not run", pairs: tuple = ()) -> Evidence:
+        return Evidence(q_current, X_WG, check, status, time.perf_counter() - t0, seed, pairs)
+
+    failure: MotionPlanningError | None = None
+    for sol in _ik_candidates(scene, X_WP, q_current, profile, seed, evidence):
+        if scene.checker.in_collision(sol.q):
+            failure = GoalInCollision(evidence("goal", pairs=tuple(scene.checker.colliding_pairs(sol.q))), "pre-grasp")
+            continue
+        try:
+            line = _cartesian_line(scene, sol.q, X_WP, d, profile, allowed_contact, evidence("approach"))
+            path = plan_joint_path(scene, q_current, sol.q, profile, seed)
+        except (ApproachBlocked, GoalInCollision) as err:  # this IK branch is unusable: try the next
+            failure = err
+            continue
+        return HeadPlan(_time(scene, profile, path.waypoints), _time(scene, profile, line), path, sol.q, line[-1])
+    assert failure is not None
+    raise failure
+
+
+def plan_tail(scene: PlanningScene, q_grasp: np.ndarray, profile: PlannerProfile, next_grasp: pin.SE3 | None = None,
+              allowed_contact: frozenset[str] = frozenset(), seed: int = 0) -> TailPlan:
+    """Retreat from the (opened) grasp along the approach axis, then go home or into the next head.
+
+    ``allowed_contact`` names the scene links the fingers may still touch while retreating.
+    """
+    q_grasp = np.asarray(q_grasp, dtype=float)
+    evidence = Evidence(q_grasp, next_grasp, "retreat", "not run", 0.0, seed)
+    X_WG = scene.robot.forward_kinematics(q_grasp)
+    back = -profile.approach.retreat_distance * _axis(profile)
+    retreat = _cartesian_line(scene, q_grasp, X_WG, back, profile, allowed_contact, evidence)
+    q_end = retreat[-1]
+    if next_grasp is not None:
+        head = plan_head(scene, q_end, next_grasp, profile, seed=seed)
+        return TailPlan(_time(scene, profile, retreat), head.transit, head.q_pregrasp, head)
+    home = np.asarray(scene.robot.spec.home, dtype=float)
+    path = plan_joint_path(scene, q_end, home, profile, seed)
+    return TailPlan(_time(scene, profile, retreat), _time(scene, profile, path.waypoints), home)

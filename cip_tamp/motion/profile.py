@@ -1,0 +1,102 @@
+"""Planner profiles: ``planner/<name>.yaml`` loaded into frozen, validated dataclasses.
+
+Why profiles: the algorithm, its budgets and the collision resolution are tuning a user changes per
+task (like MoveIt's ``ompl_planning.yaml``); code never hard-codes them, and a typo fails on load.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Literal
+
+from cip_tamp.errors import UnknownNameError
+from cip_tamp.motion.self_collision import SelfCollisionConfig
+from cip_tamp.paths import data_dir
+from cip_tamp.schema import load_yaml, require
+
+Algorithm = Literal["RRTConnect", "RRT", "RRTstar", "InformedRRTstar", "PRM", "PRMstar", "BITstar", "AORRTC"]
+
+
+@dataclass(frozen=True)
+class CollisionConfig:
+    """``padding`` inflates obstacles (tracking error in execution); ``max_motion_between_checks`` is the
+    largest distance any point of the robot may move between two checked states of a motion."""
+
+    backend: Literal["coal", "fcl"] = "coal"
+    padding: float = 0.005
+    max_motion_between_checks: float = 0.005
+    self_collision: SelfCollisionConfig = field(default_factory=SelfCollisionConfig)
+
+    def __post_init__(self) -> None:
+        require(0.0 <= self.padding <= 0.05, "padding", "expected 0-0.05 m")
+        require(0.0005 <= self.max_motion_between_checks <= 0.05, "max_motion_between_checks", "expected 0.0005-0.05 m")
+
+
+@dataclass(frozen=True)
+class TimingConfig:
+    """Fractions of the robot's velocity and acceleration limits a trajectory may use."""
+
+    velocity_scale: float = 0.5
+    acceleration_scale: float = 0.5
+
+    def __post_init__(self) -> None:
+        for name in ("velocity_scale", "acceleration_scale"):
+            require(0.0 < getattr(self, name) <= 1.0, name, "expected a fraction in (0, 1]")
+
+
+@dataclass(frozen=True)
+class ApproachConfig:
+    """Head and tail geometry: back-off along the approach axis and the Cartesian step of the line."""
+
+    pre_grasp_distance: float = 0.10
+    retreat_distance: float = 0.10
+    cartesian_step: float = 0.01
+    max_joint_step: float = 0.2
+    approach_axis: tuple[float, float, float] = (0.0, 0.0, 1.0)
+
+    def __post_init__(self) -> None:
+        for name in ("pre_grasp_distance", "retreat_distance", "cartesian_step", "max_joint_step"):
+            require(getattr(self, name) > 0, name, "expected a positive number")
+        require(sum(a * a for a in self.approach_axis) > 0.5, "approach_axis", "expected a unit vector")
+
+
+@dataclass(frozen=True)
+class PlannerProfile:
+    """One motion-planning profile; ``range`` 0 lets OMPL choose the extension length."""
+
+    algorithm: Algorithm = "RRTConnect"
+    time_limit: float = 1.0
+    range: float = 0.0
+    try_direct: bool = True
+    simplify: bool = True
+    simplify_steps: int = 30
+    ik_attempts: int = 4
+    collision: CollisionConfig = field(default_factory=CollisionConfig)
+    timing: TimingConfig = field(default_factory=TimingConfig)
+    approach: ApproachConfig = field(default_factory=ApproachConfig)
+    description: str = ""
+
+    def __post_init__(self) -> None:
+        require(0.0 < self.time_limit <= 600.0, "time_limit", "expected 0-600 s")
+        require(self.range >= 0.0, "range", "expected >= 0 (0: OMPL's default)")
+        require(self.simplify_steps >= 0, "simplify_steps", "expected >= 0")
+        require(self.ik_attempts >= 1, "ik_attempts", "expected at least 1")
+
+
+def profiles_dir() -> Path:
+    return data_dir("planner")
+
+
+def available_profiles() -> list[str]:
+    return sorted(p.stem for p in profiles_dir().glob("*.yaml"))
+
+
+def load_profile(name_or_path: str | Path = "default") -> PlannerProfile:
+    """A profile by name (``default``) or by path to its YAML."""
+    path = Path(name_or_path)
+    if path.suffix not in (".yaml", ".yml"):
+        path = profiles_dir() / f"{name_or_path}.yaml"
+        if not path.exists():
+            raise UnknownNameError("planner profile", str(name_or_path), available_profiles())
+    return load_yaml(PlannerProfile, path)

@@ -1,0 +1,24 @@
+# Default motion-planning profile (see docs/motion.md). Every key is optional; these are the defaults
+# written out so a user sees what can be tuned.
+description: RRTConnect, straight line first, fixed-step shortcutting; coal collision checking.
+algorithm: RRTConnect        # also RRT, RRTstar, InformedRRTstar, PRM, PRMstar, BITstar, AORRTC
+time_limit: 1.0              # s per joint-space query; optimising planners use all of it
+range: 0.0                   # extension length (rad); 0 lets OMPL choose (a fifth of the space's extent)
+try_direct: true             # check the straight joint-space segment before running OMPL
+simplify: true
+simplify_steps: 30           # reduceVertices + partialShortcutPath steps (a step count keeps it deterministic)
+ik_attempts: 4               # ranked IK solutions tried per target pose
+collision:
+  backend: coal              # coal (through pinocchio, batched) or fcl (python-fcl)
+  padding: 0.005             # m obstacles are inflated by (tracking error when executed)
+  max_motion_between_checks: 0.005   # m any robot point may move between two checked states
+  self_collision: {samples: 10000, always_fraction: 0.95, disable_never: true, seed: 0}
+timing:
+  velocity_scale: 0.5        # fraction of the joint velocity limits
+  acceleration_scale: 0.5    # fraction of the joint acceleration limits
+approach:
+  pre_grasp_distance: 0.10   # m the pre-grasp is backed off along the approach axis
+  retreat_distance: 0.10     # m the tail retreats along it after opening
+  cartesian_step: 0.01       # m between IK points of the straight approach/retreat
+  max_joint_step: 0.2        # rad: a larger jump between two IK points is a discontinuity
+  approach_axis: [0.0, 0.0, 1.0]   # in the gripper (TCP) frame: the hand moves along +z to grasp
