@@ -154,7 +154,7 @@ def test_missing_skill(kitchen):
                                                 "\\(open drawer1\\)"):
         plan_task(kitchen, SkillLibrary([Skill(open_door())]),
                   world(), parse_goal("(open drawer1)"))
-    with pytest.raises(MissingSkillError, match="\\(none\\)"):
+    with pytest.raises(MissingSkillError, match="\\(none registered\\) adds \\(open door1\\)"):
         plan_task(kitchen, SkillLibrary(), world(), parse_goal("(open door1)"))
 
 

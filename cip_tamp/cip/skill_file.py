@@ -16,19 +16,18 @@ import struct
 from collections.abc import Mapping
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
-import torch
 import yaml
-from safetensors import SafetensorError
-from safetensors.torch import load as load_safetensors
-from safetensors.torch import save as save_safetensors
 
 from cip_tamp.atomic import atomic_dir, write_bytes
 from cip_tamp.cip.interface import InitiationSet, Policy
 from cip_tamp.cip.spec import FileEntry, SkillFiles, SkillSpec
 from cip_tamp.errors import CipTampError
 from cip_tamp.schema import from_dict, load_yaml, to_dict
+
+if TYPE_CHECKING:  # torch is imported only when weights are read or written (planning never needs it)
+    import torch
 
 SKILL_YAML = "skill.yaml"
 POLICY_FILE = "policy.safetensors"
@@ -91,6 +90,8 @@ def save_skill(
     policy_entry = initiation_entry = None
     blobs: dict[str, bytes] = {}
     if state_dict is not None:
+        from safetensors.torch import save as save_safetensors
+
         tensors = {k: v.detach().to("cpu").contiguous().clone() for k, v in state_dict.items()}
         blobs[POLICY_FILE] = save_safetensors(tensors, metadata={"skill": spec.name})
         policy_entry = FileEntry(POLICY_FILE, _sha256(blobs[POLICY_FILE]),
@@ -127,6 +128,8 @@ def _load_weights(path: Path, data: bytes, expected: dict[str, tuple[int, ...]])
                                    "save weights with safetensors (save_skill does)")
     if not header_ok:
         raise SkillFileError(path, "is not a safetensors file -- refused")
+    from safetensors import SafetensorError
+    from safetensors.torch import load as load_safetensors
     try:
         tensors = load_safetensors(data)
     except SafetensorError as err:

@@ -60,6 +60,15 @@ class PddlAction:
                 require(not unknown, f"{group}[{i}]",
                         f"unknown variable ?{min(unknown, default='')}; parameters are {sorted(self.parameters)}")
 
+    def to_pddl(self, name: str) -> str:
+        """The action as PDDL text (what ``cip-tamp skills show`` prints)."""
+        params = " ".join(f"?{p} - {t}" for p, t in self.parameters.items())
+        pre = self.precondition[0] if len(self.precondition) == 1 else f"(and {' '.join(self.precondition)})"
+        effects = [*self.add, *(f"(not {d})" for d in self.delete)]
+        effect = effects[0] if len(effects) == 1 else f"(and {' '.join(effects)})"
+        return (f"(:action {name}\n  :parameters ({params})\n  :precondition {pre if self.precondition else '()'}"
+                f"\n  :effect {effect})")
+
     @property
     def preconditions(self) -> tuple[Formula, ...]:
         return tuple(parse_formula(t) for t in self.precondition)

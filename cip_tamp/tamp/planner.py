@@ -112,15 +112,15 @@ def _explain_unreachable(domain: PlanningDomain, skills: list[CIP], state: Groun
     missing = unreachable_goals(domain, skills, state, goal)
     if not missing:
         return
-    names = sorted(s.spec.name for s in skills) or ["(none)"]
+    names = ", ".join(sorted(s.spec.name for s in skills)) or "none registered"
     for item in missing:
         if item.fact is not None and item.fact[0] not in domain.static_predicates \
                 and not skills_adding(skills, domain, item.fact, state.objects):
             raise MissingSkillError(f"missing skill: none of the skills for domain '{domain.name}' "
-                                    f"({', '.join(names)}) adds {item.text}; train or register one that does")
+                                    f"({names}) adds {item.text}; train or register one that does")
     texts = [m.text for m in missing]
     raise UnreachableGoalError(texts, f"unreachable goal fact(s) {', '.join(texts)} from the grounded state "
-                                      f"with skills {', '.join(names)}")
+                                      f"with skills {names}")
 
 
 def _solve_with(engine: str, problem, timeout_s: float):
