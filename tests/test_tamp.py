@@ -8,7 +8,7 @@ import pytest
 from skill_fixtures import open_door, open_drawer, spec, write_kitchen_skills
 
 from cip_tamp.cip import Skill
-from cip_tamp.errors import UnknownNameError
+from cip_tamp.errors import CipTampError, UnknownNameError
 from cip_tamp.scene.domain import load_domain
 from cip_tamp.tamp import (
     ArticulatedObject,
@@ -179,3 +179,21 @@ def test_problem_file(tmp_path):
     bad.write_text("(define (problem p) (:domain kitchen)\n (:init (open door1)) (:goal (open drawer1)))")
     with pytest.raises(GoalError, match="line 2, column 2 .*remove :init"):
         read_problem_file(bad)
+
+
+@pytest.mark.parametrize(("pddl", "tests", "message"), [
+    ("(define (domain d) (:types a - articulated) (:predicates (open ?o - a)))", "{}", "open.*missing; declare how"),
+    ("(define (domain d) (:types a - articulated) (:predicates (near ?x ?y - a)))",
+     "near: {joint: {at_least: 0.5}}", "near.*joint test needs a one-argument predicate"),
+    ("(define (domain d) (:types a) (:predicates (open ?o - b)))", "open: {static: true}", "unknown type 'b"),
+    ("(define (domain d) (:types a) (:action x))", "{}", "actions are compiled from the registered skills"),
+    ("(define (domain d) (:types a) (:predicates (open ?o - a))", "{}", "never closed"),
+])
+def test_a_wrong_domain_folder_is_named(tmp_path, pddl, tests, message):
+    (tmp_path / "domain.pddl").write_text(pddl)
+    (tmp_path / "predicates.yaml").write_text(tests)
+    with pytest.raises(CipTampError, match=message) as err:
+        load_planning_domain(tmp_path)
+    assert "\n" not in str(err.value)
+    with pytest.raises(UnknownNameError, match="unknown domain 'kitchn'.*Did you mean 'kitchen'"):
+        load_planning_domain("kitchn")

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import pytest
 from skill_fixtures import write_kitchen_skills
 
@@ -26,11 +28,12 @@ def test_plan_prints_door_before_drawer(capsys, skills):
     assert "2 step(s); fast-downward" in err
 
 
-def test_plan_from_a_problem_file(capsys, skills, tmp_path):
-    problem = tmp_path / "p.pddl"
-    problem.write_text("(define (problem p) (:domain kitchen) (:goal (open door1)))")
+def test_plan_from_the_example_problem_file(capsys, skills):
+    problem = Path(__file__).parents[1] / "examples" / "kitchen_problem.pddl"
     code, out, _ = _run(capsys, "plan", "--problem", str(problem), "--skills", str(skills))
-    assert code == 0 and out.splitlines() == ["open_door door1"]
+    assert code == 0 and out.splitlines() == ["open_door door1", "open_drawer drawer1"]
+    code, _, err = _run(capsys, "plan", "--problem", str(problem), "--domain", "door", "--skills", str(skills))
+    assert code == 2 and "is for domain 'kitchen', not 'door'" in err
 
 
 @pytest.mark.parametrize(("goal", "message"), [

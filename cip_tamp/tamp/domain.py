@@ -127,19 +127,15 @@ def _check_types(source: str, types: dict[str, str], predicates: dict[str, tuple
                 raise UnknownNameError("type", f"{type_name} (predicate {pred} ?{var})", sorted(known))
 
 
-def domains_dir() -> Path:
-    return data_dir("domains")
-
-
 def available_planning_domains() -> list[str]:
-    return sorted(p.parent.name for p in domains_dir().glob("*/domain.pddl"))
+    return sorted(p.parent.name for p in data_dir("domains").glob("*/domain.pddl"))
 
 
 def load_planning_domain(name_or_folder: str | Path) -> PlanningDomain:
     """A domain by name (``kitchen``) or by folder holding ``domain.pddl`` and ``predicates.yaml``."""
     folder = Path(name_or_folder)
     if not (folder / "domain.pddl").exists():
-        folder = domains_dir() / str(name_or_folder)
+        folder = data_dir("domains") / str(name_or_folder)
         if not (folder / "domain.pddl").exists():
             raise UnknownNameError("domain", str(name_or_folder), available_planning_domains())
     pddl_path, tests_path = folder / "domain.pddl", folder / "predicates.yaml"
