@@ -8,7 +8,7 @@ import pytest
 from skill_fixtures import open_door, open_drawer, spec, write_kitchen_skills
 
 from cip_tamp.cip import Skill
-from cip_tamp.errors import CipTampError, UnknownNameError
+from cip_tamp.errors import CipTampError, ConfigError, UnknownNameError
 from cip_tamp.scene.domain import load_domain
 from cip_tamp.tamp import (
     ArticulatedObject,
@@ -20,6 +20,7 @@ from cip_tamp.tamp import (
     WorldSnapshot,
     ground,
     load_planning_domain,
+    load_task_profile,
     parse_goal,
     plan_task,
     read_problem_file,
@@ -197,3 +198,27 @@ def test_a_wrong_domain_folder_is_named(tmp_path, pddl, tests, message):
     assert "\n" not in str(err.value)
     with pytest.raises(UnknownNameError, match="unknown domain 'kitchn'.*Did you mean 'kitchen'"):
         load_planning_domain("kitchn")
+
+
+def test_task_profile(tmp_path):
+    assert load_task_profile().engines == ("fast-downward", "pyperplan")
+    (tmp_path / "task.yaml").write_text("engines: [fast-downwards]\n")
+    with pytest.raises(ConfigError, match=r"field 'engines\[0\]': expected one of"):
+        load_task_profile(tmp_path / "task.yaml")
+
+
+def test_falls_back_to_pyperplan_when_fast_downward_is_missing(kitchen, library, monkeypatch):
+    from unified_planning.exceptions import UPNoRequestedEngineAvailableException
+    from unified_planning.shortcuts import get_environment
+
+    factory = get_environment().factory
+    real = factory.engine
+
+    def engine(name):
+        if name == "fast-downward":
+            raise UPNoRequestedEngineAvailableException(name)
+        return real(name)
+
+    monkeypatch.setattr(factory, "engine", engine)
+    plan = plan_task(kitchen, library, world(), parse_goal("(open drawer1)"))
+    assert plan.engine == "pyperplan" and steps(plan) == ["open_door door1", "open_drawer drawer1"]

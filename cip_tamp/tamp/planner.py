@@ -134,10 +134,13 @@ def _solve_with(engine: str, problem, timeout_s: float):
     if not supported:
         with Compiler(problem_kind=problem.kind, compilation_kinds=list(_DOWN_TO_STRIPS)) as compiler:
             compiled = compiler.compile(problem)
-    with warnings.catch_warnings():
-        warnings.filterwarnings("ignore", message=".*does not support timeout")
-        with OneshotPlanner(name=engine) as planner:
-            result = planner.solve(compiled.problem if compiled else problem, timeout=timeout_s)
+    try:
+        with warnings.catch_warnings():
+            warnings.filterwarnings("ignore", message=".*does not support timeout")
+            with OneshotPlanner(name=engine) as planner:
+                result = planner.solve(compiled.problem if compiled else problem, timeout=timeout_s)
+    except UPException as err:
+        return None, f"{engine}: failed ({type(err).__name__}: {err})", False
     if result.status in POSITIVE_OUTCOMES:
         actions = result.plan.actions
         if compiled is not None:
