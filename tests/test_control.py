@@ -81,22 +81,30 @@ def test_osc_accelerates_the_tcp_as_commanded_and_nullspace_leaves_it(arm):
     assert np.allclose(cmd.bias, arm.at(q, np.zeros(7)).bias)
 
 
-def test_safety_limits_torque_and_rate_and_pushes_off_limits(panda, arm):
+def test_safety_scales_the_task_into_the_limits_and_pushes_off_limits(panda, arm):
     spec = panda.spec
+    limit = np.array(spec.limits.torque)
     sigma = SafetyEnvelope(spec, SafetyConfig(), dt=1 / 240)
-    q = np.array(spec.home)
-    q[0] = spec.limits.upper[0] - 0.15  # past σ2
-    dyn = arm.at(q, np.zeros(7))
+    dyn = arm.at(np.array(spec.home), np.zeros(7))
     sigma.reset(dyn.bias)
     cmd = osc_torque(dyn, decode_action(np.r_[np.zeros(6), np.ones(6), 0], dyn.X_WT))
-    big = cmd._replace(task=cmd.task + 500.0)
+    big = cmd._replace(task=np.linspace(-500.0, 400.0, 7))
     tau = sigma.filter(dyn, big)
-    assert np.all(np.abs(tau - dyn.bias) <= 1000.0 / 240 + 1e-9)  # rate limit from gravity
-    assert np.all(np.abs(tau) <= np.array(spec.limits.torque))
-    assert sigma.counters.restoring == 1 and sigma.counters.torque_rate_limited == 1
-    for _ in range(100):  # let the rate limit catch up: the restoring torque pulls joint 1 down
+    assert np.all(np.abs(tau - dyn.bias) <= 1000.0 / 240 + 1e-9)  # rate limit, from gravity at rest
+    scale = (tau - dyn.bias) / big.task
+    assert np.allclose(scale, scale[0]) and 0 < scale[0] < 1  # the task is shortened, not bent
+    assert sigma.counters.task_scaled == 1
+    for _ in range(200):
         tau = sigma.filter(dyn, big)
-    assert (np.linalg.solve(dyn.M, tau - dyn.bias))[0] < 0
+    assert np.all(np.abs(tau) <= limit + 1e-9)
+
+    q = np.array(spec.home)
+    q[0] = spec.limits.upper[0] - 0.15  # past σ2: the restoring torque pulls joint 1 back, task or not
+    dyn = arm.at(q, np.zeros(7))
+    sigma.reset(dyn.bias)
+    tau = sigma.filter(dyn, cmd._replace(task=np.full(7, 80.0)))
+    assert np.linalg.solve(dyn.M, tau - dyn.bias)[0] < 0 and np.all(np.abs(tau) <= limit + 1e-9)
+    assert sigma.counters.restoring == 1
     off = SafetyEnvelope(spec, SafetyConfig(enabled=False), dt=1 / 240)
     assert np.allclose(off.filter(dyn, big), big.total) and off.counters.total == 0
 

@@ -1,8 +1,10 @@
 """The safety envelope σ: robot-specific, task-general limits on what the controllers command.
 
-Order in one physics step: stiffness caps (on the held target), then joint-limit handling in joint
-acceleration space, then the torque-rate limit, then clipping to the torque limits (last, so the
-limits always hold). With ``d`` a joint's distance to its nearer limit:
+Order in one physics step: stiffness caps (on the held target), then joint-limit and speed handling
+in joint acceleration space, then the torque and torque-rate limits, met by scaling (see
+:meth:`SafetyEnvelope._limit`): σ's own torque has priority over the task's. With ``d``
+a joint's distance to its nearer limit, judged after braking (``d − q̇²·M_jj/τ_max``, the distance
+left when braking at half its torque, so a fast joint is caught while it can still stop):
 
 * ``d < σ1``: the task's joint acceleration on that joint is kept unless it points further towards
   the limit, in which case that one component is removed. Why acceleration, not torque: M couples
@@ -59,8 +61,8 @@ class SafetyCounters:
     task_blocked: int = 0  # past σ1, the task's push towards the limit removed
     nullspace: int = 0  # past σ1, null-space recovery active
     restoring: int = 0  # past σ2 (until back past σ1), restoring torque active
-    torque_rate_limited: int = 0
-    torque_clipped: int = 0
+    task_scaled: int = 0  # the task's torque shortened to fit the torque and rate limits
+    safety_scaled: int = 0  # σ's own recovery torque shortened to fit the torque limits
 
     @property
     def total(self) -> int:
@@ -101,40 +103,71 @@ class SafetyEnvelope:
         if not self.config.enabled:
             tau = command.total
         else:
-            tau = self._limit(self._keep_off_limits(dyn, command))
+            tau = self._limit(*self._keep_off_limits(dyn, command))
         self._last = tau
         return tau
 
-    def _keep_off_limits(self, dyn: ArmDynamics, command: ControlTorque) -> np.ndarray:
+    def _keep_off_limits(self, dyn: ArmDynamics, command: ControlTorque
+                         ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """(compensation, σ's own torque, what is left of the task's torque)."""
         cfg, q, dq = self.config, dyn.q, dyn.dq
         to_lower, to_upper = q - self.lower, self.upper - q
         dist = np.minimum(to_lower, to_upper)
         away = np.where(to_lower < to_upper, 1.0, -1.0)
-        near = dist < cfg.sigma1
-        self._latched = (self._latched | (dist < cfg.sigma2)) & near
+        # Judge the zones on the distance left after braking at half the joint's torque, so a fast
+        # joint is caught while it can still stop.
+        closing = np.maximum(-away * dq, 0.0)
+        braking = closing**2 * np.diag(dyn.M) / self.torque_limit
+        judged = dist - braking
+        near = judged < cfg.sigma1
+        self._latched = (self._latched | (judged < cfg.sigma2)) & near
         if not near.any():
-            return command.total
-        acc = dyn.Minv @ command.task
-        blocked = near & (away * acc < 0.0)
-        acc[blocked] = 0.0
+            return command.bias, np.zeros_like(command.bias), command.task
+        acc_task = dyn.Minv @ command.task
+        blocked = near & (away * acc_task < 0.0)
+        acc_task[blocked | self._latched] = 0.0
         self.counters.task_blocked += int(blocked.any())
         push = np.where(near, away * cfg.nullspace_stiffness * (cfg.sigma1 - dist)
                         - 2.0 * np.sqrt(cfg.nullspace_stiffness) * dq, 0.0)
-        acc += dyn.Minv @ command.nullspace(dyn.M @ push, dyn.Minv)
+        acc_safe = dyn.Minv @ command.nullspace(dyn.M @ push, dyn.Minv)
         self.counters.nullspace += 1
         if self._latched.any():
             k = cfg.restoring_stiffness
             restore = away * k * (cfg.sigma1 - dist) - 2.0 * np.sqrt(k) * dq
-            acc[self._latched] = restore[self._latched]
+            acc_safe[self._latched] = restore[self._latched]
             self.counters.restoring += 1
-        return dyn.M @ acc + command.bias
+        return command.bias, dyn.M @ acc_safe, dyn.M @ acc_task
 
-    def _limit(self, tau: np.ndarray) -> np.ndarray:
-        # np.minimum/np.maximum: np.clip's Python wrapper costs ~10 µs per call at the physics rate
+    def _limit(self, bias: np.ndarray, safe: np.ndarray, task: np.ndarray) -> np.ndarray:
+        """Fit the limits by *scaling*, never clipping, what σ and the task add to compensation.
+
+        σ's torque is scaled (β) to fit the torque limits, then the task's (α) to fit what room the
+        torque and rate limits leave. Scaling keeps each one's joint accelerations in proportion;
+        clipping one joint of ``M·acc`` does not -- it turned a wrist's braking into a push past σ2.
+        σ's own torque may break the rate limit (never the torque limit): the shoulder torques it
+        must drop to stop a wrist joint otherwise fell 4 Nm per step while the wrist ran on.
+        """
         step = self.max_torque_step
-        limited = np.minimum(np.maximum(tau, self._last - step), self._last + step)
-        self.counters.torque_rate_limited += int((limited != tau).any())
-        clipped = np.minimum(np.maximum(limited, -self.torque_limit), self.torque_limit)
-        self.counters.torque_clipped += int((clipped != limited).any())
-        return clipped
+        beta = _largest_scale(bias, safe, -self.torque_limit, self.torque_limit)
+        base = bias + beta * safe
+        lo = np.maximum(-self.torque_limit, self._last - step)
+        hi = np.minimum(self.torque_limit, self._last + step)
+        alpha = _largest_scale(base, task, lo, hi)
+        self.counters.safety_scaled += int(beta < 1.0)
+        self.counters.task_scaled += int(alpha < 1.0)
+        tau = base + alpha * task
+        return np.minimum(np.maximum(tau, -self.torque_limit), self.torque_limit)  # bias alone too big
 
+
+def _largest_scale(base: np.ndarray, extra: np.ndarray, lo: np.ndarray, hi: np.ndarray) -> float:
+    """The largest s ∈ [0, 1] with lo ≤ base + s·extra ≤ hi wherever base itself is inside.
+
+    Plain floats: for 7 joints a Python loop costs a third of the equivalent numpy expression.
+    """
+    s = 1.0
+    for b, e, low, high in zip(base.tolist(), extra.tolist(), lo.tolist(), hi.tolist()):
+        if e > 0.0 and b + s * e > high:
+            s = max(0.0, (high - b) / e)
+        elif e < 0.0 and b + s * e < low:
+            s = max(0.0, (low - b) / e)
+    return s
