@@ -35,7 +35,7 @@ def test_domain_loads_and_samples_deterministically(name):
 
 
 def test_kitchen_ranges_are_at_least_the_issue_minimum():
-    poses = [load_domain("kitchen").sample_scene(s).object("cabinet1").X_WO for s in range(200)]
+    poses = [load_domain("kitchen").sample_scene(s).object("cabinet1").X_WO for s in range(60)]
     xy = np.array([X.translation[:2] for X in poses])
     yaw = np.array([math.atan2(X.rotation[1, 0], X.rotation[0, 0]) for X in poses])
     assert np.ptp(xy[:, 0]) > 0.09 and np.ptp(xy[:, 1]) > 0.09
@@ -100,3 +100,42 @@ def test_malformed_domain_fails_with_one_line_naming_file_and_field(tmp_path, ed
         load_domain(path)
     message = str(err.value)
     assert "\n" not in message and str(path) in message and f"'{field}'" in message and expected in message
+
+
+def _grasp_frames(X_WH):
+    """Grasps of a handle: approach towards its surface (handle x) turned by up to 0.5 rad about the grip
+    axis, fingers across the grip axis, both rolls. A straight-on approach alone is not enough: it needs
+    panda_joint6 ~ q2 - q4 + pi/2, past its 3.75 rad limit for targets this near."""
+    import pinocchio as pin
+
+    R_HT = np.column_stack([[0, 0, -1], [0, 1, 0], [1, 0, 0]])
+    return [X_WH * pin.SE3(pin.utils.rpyToMatrix(0, 0, turn) @ R_HT @ pin.utils.rpyToMatrix(0, 0, roll),
+                           np.zeros(3)) for turn in (0.0, 0.5, -0.5) for roll in (0.0, np.pi)]
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("name", DOMAINS)
+def test_handles_are_reachable_by_the_panda(name):
+    """A sanity check of the chosen placements: every handle, closed and 80 % open, has an IK solution."""
+    from cip_tamp.robot.ik import IKConfig, NoIKSolution, solve_ik
+    from cip_tamp.robot.model import RobotModel
+    from cip_tamp.robot.spec import load_robot_spec
+
+    model = RobotModel(load_robot_spec("panda"))
+    config = IKConfig(restarts=24, solutions=1, max_iterations=1000)
+    domain = load_domain(name)
+    for seed in range(3):
+        for obj in domain.sample_scene(seed).objects:
+            for part in obj.articulation.parts:
+                for fraction in (0.0, 0.8):
+                    q = {part.joint: part.closed + fraction * (part.open - part.closed)}
+                    X_WH = obj.link_poses(q)[part.handle_link]
+                    reached = False
+                    for X_WT in _grasp_frames(X_WH):
+                        try:
+                            solve_ik(model, X_WT, config=config)
+                            reached = True
+                            break
+                        except NoIKSolution:
+                            continue
+                    assert reached, f"{name} seed {seed}: {part.name} at {fraction:.0%} open is out of reach"

@@ -154,3 +154,16 @@ def test_observation_carries_every_sensor(fresh):
     assert obs.proprio.q.shape == (7,) and obs.proprio.gripper_width == pytest.approx(0.08, abs=1e-3)
     assert set(obs.parts) == {"door1", "drawer1"}
     assert fresh.time == pytest.approx(1 / fresh.config.control_hz)
+
+
+def test_world_benchmark_reports_its_figures():
+    import importlib.util
+    from pathlib import Path
+
+    path = Path(__file__).resolve().parents[1] / "benchmarks" / "world.py"
+    spec = importlib.util.spec_from_file_location("bench_world", path)
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    figures = module.run(quick=True)
+    for key in ("physics_steps_per_s", "control_steps_per_s", "scene_load_s", "camera_160x120_s"):
+        assert figures[key] > 0

@@ -14,7 +14,7 @@ from dataclasses import dataclass
 from typing import Literal
 
 from cip_tamp.scene.articulation import Articulation, Box, Catch, Joint, Link, Part, Shape, pose
-from cip_tamp.scene.handles import HandleSpec, handle_link
+from cip_tamp.scene.handles import GripAxis, HandleSpec, grip_rotation, handle_link
 from cip_tamp.scene.params import Value, check_positive, check_value, hi, lo, value
 from cip_tamp.schema import require
 
@@ -61,6 +61,7 @@ class DoorSpec:
 class DrawerSpec:
     name: str
     handle: HandleSpec
+    grip: GripAxis = "horizontal"  # direction of the handle's grip axis
     width: Value = 0.20
     height: Value = 0.14
     depth: Value = 0.25
@@ -154,9 +155,8 @@ def _drawer(spec: DrawerSpec, parent: str, floor: float) -> tuple[list[Link], li
     slide = Joint(f"{spec.name}_slide", "prismatic", parent, spec.name,
                   pose((spec.recess, 0.0, floor + value(spec.elevation))), axis=(-1.0, 0.0, 0.0),
                   lower=0.0, upper=value(spec.travel), damping=value(spec.damping), friction=value(spec.friction))
-    # grip axis horizontal (along y): the handle frame's z turned onto y
     mount = Joint(f"{spec.name}_handle_mount", "fixed", spec.name, handle.name,
-                  pose((-value(spec.handle.standoff), 0.0, h / 2), (math.pi / 2, 0.0, 0.0)))
+                  pose((-value(spec.handle.standoff), 0.0, h / 2), grip_rotation(spec.grip)))
     return [tray, handle], [slide, mount], Part(spec.name, slide.name, tray.name, handle.name, 0.0, value(spec.travel))
 
 

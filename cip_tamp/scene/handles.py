@@ -6,6 +6,7 @@ handle frame the grip axis is z and the mounting surface lies at x = +standoff.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from typing import Literal
 
@@ -13,6 +14,13 @@ from cip_tamp.scene.articulation import Box, Cylinder, Link, Shape, pose
 from cip_tamp.scene.params import Value, check_positive, value
 
 HANDLE_RGBA = (0.85, 0.55, 0.1, 1.0)
+GripAxis = Literal["horizontal", "vertical"]
+
+
+def grip_rotation(axis: GripAxis) -> tuple[float, float, float]:
+    """Mounting rpy for a handle on a front face (handle x into the face): vertical keeps the grip
+    axis on z; horizontal turns it onto the face's y."""
+    return (math.pi / 2, 0.0, 0.0) if axis == "horizontal" else (0.0, 0.0, 0.0)
 
 
 @dataclass(frozen=True)

@@ -11,7 +11,7 @@ from dataclasses import dataclass
 
 from cip_tamp.scene.articulation import Articulation, Box, Joint, Link, Part, Shape, pose
 from cip_tamp.scene.cabinet import PANEL, WOOD
-from cip_tamp.scene.handles import HandleSpec, handle_link
+from cip_tamp.scene.handles import GripAxis, HandleSpec, grip_rotation, handle_link
 from cip_tamp.scene.params import Value, check_positive, check_value, value
 from cip_tamp.schema import require
 
@@ -42,6 +42,7 @@ class SlideSpec:
 class LeverSpec:
     name: str
     handle: HandleSpec
+    grip: GripAxis = "horizontal"
     base_size: Value = 0.12
     base_height: Value = 0.15
     arm_length: Value = 0.20
@@ -85,9 +86,9 @@ def build_lever(name: str, spec: LeverSpec) -> Articulation:
     lower, upper = (math.radians(v) for v in spec.range_deg)
     hinge = Joint(f"{spec.name}_hinge", "revolute", name, spec.name, pose((b / 2, 0, bh)), axis=(0.0, -1.0, 0.0),
                   lower=lower, upper=upper, damping=value(spec.damping), friction=value(spec.friction))
-    # a horizontal grip (along y) across the arm's top, its posts reaching back to the arm's front face
+    # the grip near the arm's top, its posts reaching back to the arm's front face
     mount = Joint(f"{spec.name}_handle_mount", "fixed", spec.name, handle.name,
-                  pose((-a / 2 - value(spec.handle.standoff), 0, L - value(spec.handle.thickness)),
-                       (math.pi / 2, 0.0, 0.0)))
+                  pose((-a / 2 - value(spec.handle.standoff), 0, L - value(spec.handle.length) / 2),
+                       grip_rotation(spec.grip)))
     part = Part(spec.name, hinge.name, arm.name, handle.name, lower, upper)
     return Articulation(name, (base, arm, handle), (hinge, mount), (part,))

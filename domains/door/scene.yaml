@@ -5,7 +5,7 @@ name: door
 description: A cabinet with one hinged door (door1) held by a magnetic catch.
 objects:
   - name: cabinet1
-    pose: {x: [0.62, 0.72], y: [-0.20, -0.10], z: [0.08, 0.12], yaw_deg: [-10.0, 10.0]}
+    pose: {x: [0.60, 0.70], y: [-0.20, -0.10], z: [0.15, 0.20], yaw_deg: [-10.0, 10.0]}
     cabinet:
       width: [0.28, 0.32]
       height: 0.30

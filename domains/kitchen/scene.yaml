@@ -4,9 +4,11 @@
 # x into the cabinet, z up; the robot base is the world origin, looking along +x.
 #
 # Choices, and why:
-# - Reach: the carcass front sits 0.60-0.72 m in front of the robot (the door's outer face 2 cm
-#   nearer) and its base 0.08-0.12 m high -- the band the physics probe found reachable with
-#   horizontal grasps (0.55 m was at joint limits; lower handles made IK worse).
+# - Reach: the carcass front sits 0.60-0.70 m in front of the robot (the door's outer face 2 cm
+#   nearer), its base 0.15-0.20 m high so both handles are at 0.39-0.45 m, near shoulder height
+#   (0.33 m). Found here: a horizontal grasp aimed straight along the line from the robot base needs
+#   panda_joint6 ~ q2 - q4 + pi/2, past its 3.75 rad limit at these distances, so grasps must come in
+#   obliquely (turned about the grip axis); tests/test_scene.py checks every handle with such grasps.
 # - Hinge on the LEFT (+y) with the cabinet shifted to the robot's RIGHT (y = -0.20..-0.10): the
 #   door swings towards the robot's mid-line with its outer face (where the hand holds it) turned to
 #   the robot, so the arm stays on the outer side of the door through the whole swing instead of
@@ -15,15 +17,17 @@
 # - The door handle is a square box (it cannot spin in the grip the way a round bar did), high on the
 #   door (0.24 m of 0.33) so the forearm, which comes down to the hand from above, clears the door top.
 # - Drawer 0.20 m wide in a 0.30 m carcass (5 cm side clearance, the notes' probe used 3 cm): the
-#   door then frees a 0.15 m pull at ~65 deg and a full 0.20 m pull at ~72 deg instead of ~80-90 deg.
+#   door (held still) lets a 0.15 m pull through at ~62 deg and 0.20 m at ~72 deg instead of ~80-90 deg.
 #   Its bar handle stops 7 mm behind the closed door, so the door physically blocks it.
+# - The drawer's bar is VERTICAL, like the door's, so both are grasped the same way and the approach can
+#   turn freely about the bar (see Reach); a horizontal bar leaves only an approach pitched up or down.
 # - Catch: 10 Nm within 3 deg of closed. A 40 N drawer pull acts on the door ~0.165 m from the hinge
 #   (6.6 Nm), so the catch holds; pulling the door handle (~0.29 m from the hinge) breaks it at ~35 N.
 name: kitchen
 description: Cabinet with a hinged door (door1) in front of a drawer (drawer1); the door must open first.
 objects:
   - name: cabinet1
-    pose: {x: [0.62, 0.72], y: [-0.20, -0.10], z: [0.08, 0.12], yaw_deg: [-10.0, 10.0]}
+    pose: {x: [0.60, 0.70], y: [-0.20, -0.10], z: [0.15, 0.20], yaw_deg: [-10.0, 10.0]}
     cabinet:
       width: 0.30
       height: 0.30
@@ -46,11 +50,12 @@ objects:
         catch: {angle_deg: 3.0, torque: 10.0}
       drawer:
         name: drawer1
+        grip: vertical
         width: 0.20
         height: 0.14
         depth: 0.28
         travel: 0.25
-        elevation: 0.12
+        elevation: 0.15
         mass: 1.0
         handle: {shape: bar, thickness: 0.02, length: 0.10, standoff: 0.03, mass: 0.1}
         gap: 0.007
