@@ -10,6 +10,7 @@ simplify_steps: 30           # reduceVertices + partialShortcutPath steps (a ste
 ik_attempts: 4               # ranked IK solutions tried per target pose
 collision:
   backend: coal              # coal (through pinocchio, batched) or fcl (python-fcl)
+  robot_margin: 0.001        # m the robot hulls are grown by (PyBullet collides hulls with a 1 mm margin)
   padding: 0.005             # m obstacles are inflated by (tracking error when executed)
   max_motion_between_checks: 0.005   # m any robot point may move between two checked states
   self_collision: {samples: 10000, always_fraction: 0.95, disable_never: true, seed: 0}

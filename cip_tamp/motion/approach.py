@@ -153,11 +153,10 @@ def plan_head(scene: PlanningScene, q_current: np.ndarray, X_WG: pin.SE3, profil
 
 
 def plan_tail(scene: PlanningScene, q_grasp: np.ndarray, profile: PlannerProfile, next_grasp: pin.SE3 | None = None,
-              allowed_contact: frozenset[str] = frozenset(), seed: int = 0) -> TailPlan:
-    """Retreat from the (opened) grasp along the approach axis, then go home or into the next head.
-
-    ``allowed_contact`` names the scene links the fingers may still touch while retreating.
-    """
+              allowed_contact: frozenset[str] = frozenset(), seed: int = 0, q_home: np.ndarray | None = None
+              ) -> TailPlan:
+    """Retreat from the (opened) grasp along the approach axis, then go home (``q_home``, default the
+    spec's) or into the next head. ``allowed_contact`` names scene links the fingers may still touch."""
     q_grasp = np.asarray(q_grasp, dtype=float)
     evidence = Evidence(q_grasp, next_grasp, "retreat", "not run", 0.0, seed)
     X_WG = scene.robot.forward_kinematics(q_grasp)
@@ -167,6 +166,6 @@ def plan_tail(scene: PlanningScene, q_grasp: np.ndarray, profile: PlannerProfile
     if next_grasp is not None:
         head = plan_head(scene, q_end, next_grasp, profile, seed=seed)
         return TailPlan(_time(scene, profile, retreat), head.transit, head.q_pregrasp, head)
-    home = np.asarray(scene.robot.spec.home, dtype=float)
+    home = np.asarray(scene.robot.spec.home if q_home is None else q_home, dtype=float)
     path = plan_joint_path(scene, q_end, home, profile, seed)
     return TailPlan(_time(scene, profile, retreat), _time(scene, profile, path.waypoints), home)

@@ -25,14 +25,14 @@ from cip_tamp.scene import Box, Scene, Shape
 
 JointPositions = Mapping[str, Mapping[str, float]]  # object name → joint name → position
 _BACKENDS = {"coal": CoalChecker, "fcl": FclChecker}
-_GEOMETRY: dict[str, tuple[tuple[RobotHull, ...], np.ndarray]] = {}
+_GEOMETRY: dict[tuple[str, float], tuple[tuple[RobotHull, ...], np.ndarray]] = {}
 
 
-def _robot_geometry(robot: RobotModel) -> tuple[tuple[RobotHull, ...], np.ndarray]:
-    """Hulls and lever arms, computed once per URDF (both take a fraction of a second)."""
-    key = str(robot.spec.urdf_path)
+def _robot_geometry(robot: RobotModel, margin: float) -> tuple[tuple[RobotHull, ...], np.ndarray]:
+    """Hulls and lever arms, computed once per URDF and margin (both take a fraction of a second)."""
+    key = (str(robot.spec.urdf_path), margin)
     if key not in _GEOMETRY:
-        hulls = robot_hulls(robot)
+        hulls = robot_hulls(robot, margin)
         _GEOMETRY[key] = hulls, lever_arms(robot, hulls)
     return _GEOMETRY[key]
 
@@ -58,7 +58,7 @@ class PlanningScene:
             self.joint_positions[name].update(q)
         self.disabled: DisabledPairs = disabled_pairs(robot, config.self_collision)
         self.obstacles = self._obstacles()
-        hulls, self.lever_arms = _robot_geometry(robot)
+        hulls, self.lever_arms = _robot_geometry(robot, config.robot_margin)
         self.checker: CollisionChecker = _BACKENDS[config.backend](robot, hulls, self.disabled.all, self.obstacles)
 
     def _check_names(self, positions: JointPositions) -> None:

@@ -20,15 +20,18 @@ Algorithm = Literal["RRTConnect", "RRT", "RRTstar", "InformedRRTstar", "PRM", "P
 
 @dataclass(frozen=True)
 class CollisionConfig:
-    """``padding`` inflates obstacles (tracking error in execution); ``max_motion_between_checks`` is the
-    largest distance any point of the robot may move between two checked states of a motion."""
+    """``robot_margin`` grows the robot's hulls (PyBullet's URDF collision margin is 1 mm); ``padding``
+    inflates obstacles (tracking error in execution); ``max_motion_between_checks`` is the largest
+    distance any point of the robot may move between two checked states of a motion."""
 
     backend: Literal["coal", "fcl"] = "coal"
+    robot_margin: float = 0.001
     padding: float = 0.005
     max_motion_between_checks: float = 0.005
     self_collision: SelfCollisionConfig = field(default_factory=SelfCollisionConfig)
 
     def __post_init__(self) -> None:
+        require(0.0 <= self.robot_margin <= 0.02, "robot_margin", "expected 0-0.02 m")
         require(0.0 <= self.padding <= 0.05, "padding", "expected 0-0.05 m")
         require(0.0005 <= self.max_motion_between_checks <= 0.05, "max_motion_between_checks", "expected 0.0005-0.05 m")
 

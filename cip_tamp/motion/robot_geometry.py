@@ -31,21 +31,32 @@ class RobotHull:
     faces: np.ndarray  # (m, 3) triangle indices into ``vertices``
 
 
-@lru_cache(maxsize=8)
-def _hull(mesh_path: str, scale: tuple[float, float, float]) -> tuple[np.ndarray, np.ndarray]:
-    hull = trimesh.load(mesh_path, force="mesh").convex_hull
-    return np.asarray(hull.vertices) * np.asarray(scale), np.asarray(hull.faces)
+@lru_cache(maxsize=32)
+def _hull(mesh_path: str, scale: tuple[float, float, float], margin: float) -> tuple[np.ndarray, np.ndarray]:
+    points = np.asarray(trimesh.load(mesh_path, force="mesh").vertices) * np.asarray(scale)
+    if margin > 0:  # Minkowski sum with an icosahedron whose inscribed sphere has radius ``margin``
+        ico = trimesh.creation.icosahedron().vertices
+        ico *= margin / _ICOSAHEDRON_INRADIUS / np.linalg.norm(ico, axis=1)[:, None]
+        points = (points[:, None, :] + ico[None]).reshape(-1, 3)
+    hull = trimesh.convex.convex_hull(points)
+    return np.asarray(hull.vertices), np.asarray(hull.faces)
 
 
-def robot_hulls(robot: RobotModel) -> tuple[RobotHull, ...]:
-    """Hulls of every collision mesh of ``robot``'s URDF, in URDF order (meshes only)."""
+_ICOSAHEDRON_INRADIUS = 0.7946544722917661  # of the unit-circumradius icosahedron
+
+
+def robot_hulls(robot: RobotModel, margin: float = 0.0) -> tuple[RobotHull, ...]:
+    """Hulls of every collision mesh of ``robot``'s URDF, in URDF order (meshes only), grown by ``margin``.
+
+    PyBullet collides a hull with a margin (contact begins ``margin`` before the surfaces touch); growing
+    our hulls by the same amount is what makes "free here" mean "no contact there"."""
     urdf = Path(robot.spec.urdf_path)
     gmodel = pin.buildGeomFromUrdf(robot.model, str(urdf), pin.GeometryType.COLLISION, package_dirs=[str(urdf.parent)])
     hulls = []
     for go in gmodel.geometryObjects:
         if not go.meshPath:
             raise NotImplementedError(f"collision geometry '{go.name}' is not a mesh; only meshes are supported")
-        vertices, faces = _hull(go.meshPath, tuple(float(s) for s in go.meshScale))
+        vertices, faces = _hull(go.meshPath, tuple(float(s) for s in go.meshScale), margin)
         link = robot.model.frames[go.parentFrame].name
         hulls.append(RobotHull(go.name, link, int(go.parentJoint), int(go.parentFrame), pin.SE3(go.placement),
                                vertices, faces))
