@@ -121,19 +121,19 @@ def test_sync_moves_the_door_in_the_planning_scene(panda):
     # the hand pushed into the closed door's panel, approaching it head on
     X_WG = pin.SE3(np.array([[0.0, 0.0, 1.0], [0.0, -1.0, 0.0], [1.0, 0.0, 0.0]]), door.X_WS.translation)
     q = solve_ik(panda, X_WG, np.array(panda.spec.home), config=IKConfig(seed=1))[0].q
-
-    def owners() -> set[str]:
-        return {ps.owner(b) for _, b in ps.checker.colliding_pairs(q)}
-
-    assert "cabinet1/door1" in owners() and ps.checker.in_collision(q)
+    assert "cabinet1/door1" in {ps.owner(b) for _, b in ps.checker.colliding_pairs(q)}
+    rng = np.random.default_rng(0)
+    Q = np.array([panda.random_configuration(rng) for _ in range(300)])
+    closed = [ps.checker.in_collision(x) for x in Q]
     ps.sync({"cabinet1": {"door1_hinge": 1.4}})
-    assert "cabinet1/door1" not in owners()
     assert ps.joint_positions["cabinet1"]["door1_hinge"] == 1.4
-    moved = next(o for o in ps.obstacles if o.name == door.name)
     fresh = PlanningScene(panda, scene, joint_positions={"cabinet1": {"door1_hinge": 1.4}})
-    assert next(o for o in fresh.obstacles if o.name == door.name).X_WS.isApprox(moved.X_WS, 1e-12)
+    synced = [ps.checker.in_collision(x) for x in Q]
+    assert synced == [fresh.checker.in_collision(x) for x in Q]  # synced = built at that state
+    moved = next(o for o in ps.obstacles if o.name == door.name)
+    assert synced != closed and not moved.X_WS.isApprox(door.X_WS, 1e-6)
     ps.sync({"cabinet1": {"door1_hinge": 0.0}})
-    assert "cabinet1/door1" in owners()
+    assert [ps.checker.in_collision(x) for x in Q] == closed
     with pytest.raises(KeyError, match="door1_hinge"):
         ps.sync({"cabinet1": {"door_hinge": 1.0}})
 
