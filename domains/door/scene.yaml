@@ -1,5 +1,5 @@
 # Door: one cabinet door to learn opening on (no drawer). Same frame conventions and placement
-# reasoning as the kitchen (hinge left, cabinet to the robot's right); sizes and the handle height vary
+# reasoning as the kitchen (hinge right, cabinet to the robot's right); sizes and the handle height vary
 # so a skill generalises across doors.
 name: door
 description: A cabinet with one hinged door (door1) held by a magnetic catch.
@@ -12,7 +12,7 @@ objects:
       depth: 0.35
       door:
         name: door1
-        hinge: left
+        hinge: right
         width: [0.31, 0.35]
         height: [0.32, 0.34]
         mass: [1.5, 2.5]

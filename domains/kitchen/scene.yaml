@@ -9,11 +9,10 @@
 #   (0.33 m). Found here: a horizontal grasp aimed straight along the line from the robot base needs
 #   panda_joint6 ~ q2 - q4 + pi/2, past its 3.75 rad limit at these distances, so grasps must come in
 #   obliquely (turned about the grip axis); tests/test_scene.py checks every handle with such grasps.
-# - Hinge on the LEFT (+y) with the cabinet shifted to the robot's RIGHT (y = -0.20..-0.10): the
-#   door swings towards the robot's mid-line with its outer face (where the hand holds it) turned to
-#   the robot, so the arm stays on the outer side of the door through the whole swing instead of
-#   wrapping around its free edge, and when pulling the drawer the forearm passes in front of the
-#   open door's free edge rather than across the door.
+# - Hinge on the RIGHT (-y), with the cabinet on the robot's right (y = -0.20..-0.10): the door swings
+#   out to the right edge of the workspace (open, it lies along x at y ~ -0.3), away from the arm and
+#   from the robot's mid-line, instead of into the space in front of the base that the forearm sweeps
+#   (with a left hinge the open door stood right in front of the robot, where the arm works).
 # - The door handle is a square box (it cannot spin in the grip the way a round bar did), high on the
 #   door (0.24 m of 0.33) so the forearm, which comes down to the hand from above, clears the door top.
 # - Drawer 0.20 m wide in a 0.30 m carcass (5 cm side clearance, the notes' probe used 3 cm): the
@@ -36,7 +35,7 @@ objects:
       mass: 10.0
       door:
         name: door1
-        hinge: left
+        hinge: right
         width: 0.33
         height: 0.33
         thickness: 0.02
