@@ -21,9 +21,9 @@ from cip_tamp.schema import require
 
 @dataclass(frozen=True)
 class IKConfig:
-    """Solver settings; the defaults reach 1e-5 m / 1e-4 rad in a handful of iterations."""
+    """Solver settings; the defaults reach 1e-5 m / 1e-4 rad; targets near the wrist limits can need hundreds of iterations."""
 
-    max_iterations: int = 200
+    max_iterations: int = 500
     restarts: int = 20
     solutions: int = 4
     position_tolerance: float = 1e-5
