@@ -21,7 +21,8 @@ from cip_tamp.schema import require
 
 @dataclass(frozen=True)
 class IKConfig:
-    """Solver settings; the defaults reach 1e-5 m / 1e-4 rad; targets near the wrist limits can need hundreds of iterations."""
+    """Solver settings: tolerances of 1e-5 m / 1e-4 rad; targets near the wrist limits can need
+    hundreds of iterations, so the cap is generous (a converging descent stops early)."""
 
     max_iterations: int = 500
     restarts: int = 20
