@@ -76,8 +76,9 @@ def test_osc_accelerates_the_tcp_as_commanded_and_nullspace_leaves_it(arm):
     cmd = osc_torque(dyn, target)
     acc = dyn.J @ dyn.Minv @ cmd.task
     assert np.allclose(acc[:3], target.kp * (target.X_WD.translation - dyn.X_WT.translation), atol=1e-6)
-    tau = np.random.default_rng(1).normal(size=7)
-    assert np.allclose(dyn.J @ dyn.Minv @ cmd.nullspace(tau, dyn.Minv), 0.0, atol=1e-5)
+    for wish in np.random.default_rng(1).normal(size=(5, 7)):
+        acc = cmd.nullspace_acceleration(wish)
+        assert np.allclose(dyn.J @ acc, 0.0, atol=1e-9) and wish @ acc >= 0.0
     assert np.allclose(cmd.bias, arm.at(q, np.zeros(7)).bias)
 
 

@@ -13,6 +13,7 @@ from typing import NamedTuple
 
 import numpy as np
 import pinocchio as pin
+from scipy.linalg.lapack import dposv
 
 from cip_tamp.errors import CipTampError
 from cip_tamp.robot import RobotModel
@@ -61,19 +62,31 @@ class ArmDynamicsModel:
 class ControlTorque(NamedTuple):
     """A controller's output, split so σ can treat the task apart from compensation.
 
-    The task is ``J`` with inertia ``Lambda``; :meth:`nullspace` projects joint torques so they
-    leave it unaffected (dynamically consistent Nᵀ = I − Jᵀ Λ J M⁻¹). A joint-space task has
-    J = I and Λ = M, so its null space is empty.
+    ``J`` is the task's Jacobian; :meth:`nullspace_acceleration` gives the joint acceleration
+    nearest a wished one that the task does not see. A joint-space task has J = I: no null space.
     """
 
     task: np.ndarray  # what the controller adds to reach its goal
     bias: np.ndarray  # gravity/Coriolis compensation
     J: np.ndarray
-    Lambda: np.ndarray
 
     @property
     def total(self) -> np.ndarray:
         return self.task + self.bias
 
-    def nullspace(self, tau: np.ndarray, Minv: np.ndarray) -> np.ndarray:
-        return tau - self.J.T @ (self.Lambda @ (self.J @ (Minv @ tau)))
+    def nullspace_acceleration(self, acc: np.ndarray) -> np.ndarray:
+        """(I − J⁺J)·acc: J·result = 0, so the torque M·result adds no task-space acceleration.
+
+        Why this and not the dynamically consistent Nᵀ on a torque: Nᵀ's M-weighted projection can
+        reverse a single joint's component (it moved a joint *towards* its limit); the Euclidean
+        projection never does (accᵀ(I − J⁺J)acc ≥ 0).
+        """
+        return acc - self.J.T @ spd_solve(self.J @ self.J.T, self.J @ acc)
+
+
+def spd_solve(A: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """x with A x = b for a symmetric positive-definite A, by Cholesky (LAPACK dposv)."""
+    _, x, info = dposv(A, b)
+    if info != 0:
+        raise CipTampError(f"matrix not positive definite (LAPACK dposv info {info}); is the arm singular?")
+    return x

@@ -1,7 +1,7 @@
 """Joint-space impedance tracking of a timed joint trajectory (what the motion layer's plans run on).
 
 τ = M [K(q_d − q) + D(q̇_d − q̇)] + bias with D = 2ζ√K: an acceleration-level gain, so one K suits the
-heavy shoulder and the light wrist alike. Its output has an empty null space (J = I, Λ = M), so σ's
+heavy shoulder and the light wrist alike. Its output has an empty null space (J = I), so σ's
 null-space term does nothing here and only its blocking, restoring and torque limits act.
 """
 
@@ -60,4 +60,4 @@ def joint_impedance_torque(
     """Torque that pulls the arm onto ``(q_d, q̇_d)``."""
     k = config.stiffness
     acc = k * (q_d - dyn.q) + 2.0 * config.damping_ratio * np.sqrt(k) * (dq_d - dyn.dq)
-    return ControlTorque(dyn.M @ acc, dyn.bias, np.eye(len(dyn.q)), dyn.M)
+    return ControlTorque(dyn.M @ acc, dyn.bias, np.eye(len(dyn.q)))

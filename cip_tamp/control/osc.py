@@ -5,8 +5,8 @@ with D = 2ζ√K (ζ = 1: critical damping), Λₚ = (Jₚ M⁻¹ Jₚᵀ)⁻¹ 
 robosuite: translation gains do not leak into rotation through Λ's off-diagonal block), and the
 rotation error the SO(3) log in world axes. The null-space term damps the redundant self-motion
 of a 7-DoF arm, which the task does not see and which would otherwise drift; it is part of the
-controller, not of σ, so it stays when σ is switched off. Nᵀ uses the full Λ, so torques through it
-do not accelerate the TCP (σ's null-space term relies on this).
+controller, not of σ, so it stays when σ is switched off; Nᵀ uses the full Λ, so it does not
+accelerate the TCP. Λ is never formed: Cholesky solves with Λ⁻¹ give its products.
 """
 
 from __future__ import annotations
@@ -17,7 +17,7 @@ import numpy as np
 import pinocchio as pin
 
 from cip_tamp.control.action import OSCTarget
-from cip_tamp.control.dynamics import ArmDynamics, ControlTorque
+from cip_tamp.control.dynamics import ArmDynamics, ControlTorque, spd_solve
 from cip_tamp.schema import require
 
 _DIAGONAL_BLOCKS = np.zeros((6, 6))
@@ -45,16 +45,14 @@ def pose_error(X_WT: pin.SE3, X_WD: pin.SE3) -> np.ndarray:
 def osc_torque(dyn: ArmDynamics, target: OSCTarget, config: OSCConfig = OSCConfig()) -> ControlTorque:
     """Joint torques that drive the TCP towards ``target`` with its stiffness."""
     J, JT = dyn.J, dyn.J.T
-    # One batched inverse (numpy's per-call cost dominates at this size): the full Λ for Nᵀ, and
-    # Λ⁻¹ with its off-diagonal blocks zeroed, whose inverse is blockdiag(Λₚ, Λ_R).
-    both = np.empty((2, 6, 6))
-    lam_inv = np.matmul(J @ dyn.Minv, JT, out=both[0])
+    lam_inv = J @ dyn.Minv @ JT
     lam_inv.flat[::7] += config.regularisation
-    np.multiply(lam_inv, _DIAGONAL_BLOCKS, out=both[1])
-    lam, lam_decoupled = np.linalg.inv(both)
     k = target.stiffness
     acc = k * pose_error(dyn.X_WT, target.X_WD) - (2.0 * config.damping_ratio) * np.sqrt(k) * dyn.twist
-    # task wrench, plus the null-space damping -d_n Nᵀ M q̇ = -d_n (M q̇ − Jᵀ Λ J q̇)
-    wrench = lam_decoupled @ acc + config.nullspace_damping * (lam @ dyn.twist)
+    # Λ⁻¹ with its off-diagonal blocks zeroed is blockdiag(Λₚ⁻¹, Λ_R⁻¹); Cholesky solves (LAPACK
+    # directly: numpy's inv costs 4× as much per call at this size, which is all that matters here).
+    wrench = spd_solve(lam_inv * _DIAGONAL_BLOCKS, acc)
+    # null-space damping −d_n Nᵀ M q̇ = −d_n (M q̇ − Jᵀ Λ J q̇)
+    wrench += config.nullspace_damping * spd_solve(lam_inv, dyn.twist)
     task = JT @ wrench - config.nullspace_damping * (dyn.M @ dyn.dq)
-    return ControlTorque(task, dyn.bias, J, lam)
+    return ControlTorque(task, dyn.bias, J)

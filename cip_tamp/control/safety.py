@@ -7,12 +7,13 @@ a joint's distance to its nearer limit, judged after braking (``d − q̇²·M_j
 left when braking at half its torque, so a fast joint is caught while it can still stop):
 
 * ``d < σ1``: the task's joint acceleration on that joint is kept unless it points further towards
-  the limit, in which case that one component is removed. Why acceleration, not torque: M couples
-  the joints, so zeroing a torque does not stop the joint; removing the acceleration does, and leaves
-  every other joint's share of the task as it was (the TCP follows the task in every direction that
-  joint is not needed for). A null-space term then pushes the joint back towards ``σ1``; through Nᵀ it
-  does not move the TCP, so where the null space reaches the joint it recovers without disturbing
-  the task.
+  the limit. Then a null-space acceleration cancels that component, which keeps the task's TCP
+  acceleration whole (the 7th DoF does the work); only if the null space barely reaches the joint
+  is the component removed outright (which bends the task). Why acceleration, not torque: M couples
+  the joints, so zeroing a torque does not stop the joint. Removing the component outright, even
+  where the null space could carry it, let the TCP drift 16-37 mm in the null-space test. A null-space term then pushes the joint back towards ``σ1``: a joint
+  acceleration with J·q̈ = 0, so it does not move the TCP, and where the null space reaches the
+  joint it recovers without disturbing the task.
 * ``d < σ2``: a direct restoring PD on that joint overrides its acceleration (it does move the TCP)
   and stays on until the joint is back past ``σ1`` (hysteresis, so it does not chatter at σ2).
 
@@ -43,12 +44,14 @@ class SafetyConfig:
     sigma2: float = 0.2  # rad from a limit: direct restoring torque
     nullspace_stiffness: float = 100.0  # 1/s²
     restoring_stiffness: float = 400.0  # 1/s²
+    nullspace_reach: float = 0.05  # (I − J⁺J)_jj below this: the null space cannot move joint j
 
     def __post_init__(self) -> None:
         require(all(k > 0 for k in self.max_stiffness), "max_stiffness", "expected positive numbers")
         require(self.torque_rate_limit > 0, "torque_rate_limit", "expected a positive number (Nm/s)")
         require(self.sigma2 > 0, "sigma2", "expected a positive distance in rad")
         require(self.sigma1 > self.sigma2, "sigma1", f"expected sigma1 > sigma2 ({self.sigma2})")
+        require(0 < self.nullspace_reach < 1, "nullspace_reach", "expected a number in (0, 1)")
         for name in ("nullspace_stiffness", "restoring_stiffness"):
             require(getattr(self, name) > 0, name, "expected a positive number")
 
@@ -58,7 +61,8 @@ class SafetyCounters:
     """How often each intervention acted (physics steps; the stiffness cap counts control steps)."""
 
     stiffness_capped: int = 0
-    task_blocked: int = 0  # past σ1, the task's push towards the limit removed
+    task_rerouted: int = 0  # past σ1, the task's push towards the limit moved into the null space
+    task_blocked: int = 0  # past σ1, the task's push towards the limit removed (null space too weak)
     nullspace: int = 0  # past σ1, null-space recovery active
     restoring: int = 0  # past σ2 (until back past σ1), restoring torque active
     task_scaled: int = 0  # the task's torque shortened to fit the torque and rate limits
@@ -108,8 +112,8 @@ class SafetyEnvelope:
         return tau
 
     def _keep_off_limits(self, dyn: ArmDynamics, command: ControlTorque
-                         ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """(compensation, σ's own torque, what is left of the task's torque)."""
+                         ) -> tuple[np.ndarray, np.ndarray | None, np.ndarray]:
+        """(compensation, σ's own torque or None when it adds none, what is left of the task's)."""
         cfg, q, dq = self.config, dyn.q, dyn.dq
         to_lower, to_upper = q - self.lower, self.upper - q
         dist = np.minimum(to_lower, to_upper)
@@ -122,14 +126,13 @@ class SafetyEnvelope:
         near = judged < cfg.sigma1
         self._latched = (self._latched | (judged < cfg.sigma2)) & near
         if not near.any():
-            return command.bias, np.zeros_like(command.bias), command.task
+            return command.bias, None, command.task
         acc_task = dyn.Minv @ command.task
-        blocked = near & (away * acc_task < 0.0)
-        acc_task[blocked | self._latched] = 0.0
-        self.counters.task_blocked += int(blocked.any())
+        acc_task = self._reroute(acc_task, near & (away * acc_task < 0.0), command)
+        acc_task[self._latched] = 0.0
         push = np.where(near, away * cfg.nullspace_stiffness * (cfg.sigma1 - dist)
                         - 2.0 * np.sqrt(cfg.nullspace_stiffness) * dq, 0.0)
-        acc_safe = dyn.Minv @ command.nullspace(dyn.M @ push, dyn.Minv)
+        acc_safe = command.nullspace_acceleration(push)
         self.counters.nullspace += 1
         if self._latched.any():
             k = cfg.restoring_stiffness
@@ -138,22 +141,44 @@ class SafetyEnvelope:
             self.counters.restoring += 1
         return command.bias, dyn.M @ acc_safe, dyn.M @ acc_task
 
-    def _limit(self, bias: np.ndarray, safe: np.ndarray, task: np.ndarray) -> np.ndarray:
+    def _reroute(self, acc: np.ndarray, towards: np.ndarray, command: ControlTorque) -> np.ndarray:
+        """Stop the task's acceleration of the ``towards`` joints, through the null space if it can.
+
+        Adding a null-space acceleration leaves the task's TCP acceleration as it was, so the task
+        is kept whole; only a joint the null space barely reaches (e.g. a wrist roll) has its
+        component removed outright, which does bend the task.
+        """
+        for j in np.flatnonzero(towards):
+            unit = np.zeros_like(acc)
+            unit[j] = 1.0
+            column = command.nullspace_acceleration(unit)
+            if column[j] > self.config.nullspace_reach:
+                acc = acc - column * (acc[j] / column[j])
+                self.counters.task_rerouted += 1
+            else:
+                acc[j] = 0.0
+                self.counters.task_blocked += 1
+        return acc
+
+    def _limit(self, bias: np.ndarray, safe: np.ndarray | None, task: np.ndarray) -> np.ndarray:
         """Fit the limits by *scaling*, never clipping, what σ and the task add to compensation.
 
-        σ's torque is scaled (β) to fit the torque limits, then the task's (α) to fit what room the
-        torque and rate limits leave. Scaling keeps each one's joint accelerations in proportion;
+        σ's torque is scaled (β) first, then the task's (α) into the room left. Scaling keeps each
+        one's joint accelerations in proportion (and a null-space torque in the null space);
         clipping one joint of ``M·acc`` does not -- it turned a wrist's braking into a push past σ2.
-        σ's own torque may break the rate limit (never the torque limit): the shoulder torques it
-        must drop to stop a wrist joint otherwise fell 4 Nm per step while the wrist ran on.
+        A restoring torque (σ2) may break the rate limit, never the torque limit: the shoulder
+        torques it must drop to stop a wrist joint otherwise fell 4 Nm per step while the wrist ran on.
         """
         step = self.max_torque_step
-        beta = _largest_scale(bias, safe, -self.torque_limit, self.torque_limit)
-        base = bias + beta * safe
         lo = np.maximum(-self.torque_limit, self._last - step)
         hi = np.minimum(self.torque_limit, self._last + step)
+        base = bias
+        if safe is not None:
+            urgent = bool(self._latched.any())
+            beta = _largest_scale(bias, safe, -self.torque_limit if urgent else lo, self.torque_limit if urgent else hi)
+            self.counters.safety_scaled += int(beta < 1.0)
+            base = bias + beta * safe
         alpha = _largest_scale(base, task, lo, hi)
-        self.counters.safety_scaled += int(beta < 1.0)
         self.counters.task_scaled += int(alpha < 1.0)
         tau = base + alpha * task
         return np.minimum(np.maximum(tau, -self.torque_limit), self.torque_limit)  # bias alone too big

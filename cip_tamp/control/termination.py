@@ -24,6 +24,7 @@ import numpy as np
 from cip_tamp.errors import UnknownNameError
 from cip_tamp.robot import RobotSpec
 from cip_tamp.scene.articulation import Part
+from cip_tamp.scene.domain import domains_dir
 from cip_tamp.schema import load_yaml, require
 
 
@@ -77,8 +78,12 @@ class DomainSuccess:
         raise UnknownNameError("success task", part, [t.part for t in self.tasks])
 
 
-def load_success(domain_dir: str | Path) -> DomainSuccess:
-    return load_yaml(DomainSuccess, Path(domain_dir) / "success.yaml")
+def load_success(domain: str | Path) -> DomainSuccess:
+    """β of a domain by name (``kitchen``) or folder: its ``success.yaml``."""
+    folder = Path(domain)
+    if not folder.is_dir():
+        folder = domains_dir() / str(domain)
+    return load_yaml(DomainSuccess, folder / "success.yaml")
 
 
 @dataclass(frozen=True)
