@@ -1,0 +1,95 @@
+"""Control figures: the full control loop in the door domain, one OSC evaluation, and robosuite.
+
+``control_steps_per_s``: 20 Hz policy steps per wall second of the whole loop -- decode the 13-D
+action, then per physics substep (12 at 240 Hz) joint read, pinocchio dynamics, OSC, σ, torque
+command and physics, then every non-camera sensor (proprioception, tactile, object joints). The
+actions are seeded random ones at a third of full scale (a policy's typical size), with σ on.
+``robosuite_steps_per_s``: robosuite's Door (Panda, OSC_POSE, 20 Hz, no rendering) ``env.step``s
+per second -- the same unit -- measured in the same run when robosuite is installed (the ``bench``
+extra), else null with the reason.
+"""
+
+from __future__ import annotations
+
+import time
+import timeit
+
+import numpy as np
+
+from cip_tamp.control import ControlLoop, decode_action, osc_torque
+from cip_tamp.world import World
+
+
+def _loop_rate(steps: int, repeats: int) -> tuple[float, int]:
+    """(best policy steps per second, physics substeps per policy step)."""
+    with World.from_domain("door", seed=0) as world:
+        loop = ControlLoop(world)
+        actions = np.random.default_rng(0).uniform(-1 / 3, 1 / 3, (steps, 13))
+        best = 0.0
+        for _ in range(repeats):
+            world.reset()
+            loop.reset()
+            start = time.perf_counter()
+            for a in actions:
+                loop.step(a)
+                world.observe()
+            best = max(best, steps / (time.perf_counter() - start))
+        return best, world.config.substeps
+
+
+def _osc_us(n: int) -> float:
+    with World.from_domain("door", seed=0) as world:
+        loop = ControlLoop(world)
+        q, _ = world.arm_state()
+        dyn = loop.dynamics.at(q, np.full(7, 0.1))
+        target = decode_action(np.full(13, 0.3), dyn.X_WT)
+        return min(timeit.repeat(lambda: osc_torque(dyn, target), number=n, repeat=5)) / n * 1e6
+
+
+def _robosuite_rate(steps: int) -> tuple[float | None, str | None]:
+    try:
+        import robosuite
+        from robosuite.controllers import load_composite_controller_config
+    except ImportError as err:
+        return None, f"robosuite is not installed ({err}); pip install robosuite==1.5.2 mujoco==3.3.7"
+    try:
+        env = robosuite.make(
+            "Door", robots="Panda", controller_configs=load_composite_controller_config(controller="BASIC",
+                                                                                      robot="Panda"),
+            has_renderer=False, has_offscreen_renderer=False, use_camera_obs=False, control_freq=20,
+            horizon=10 * steps,
+        )
+    except Exception as err:  # noqa: BLE001 -- many failure modes (mujoco version, assets): report them
+        return None, f"robosuite could not build Door: {type(err).__name__}: {err}"
+    try:
+        env.reset()
+        low, high = env.action_spec
+        rng = np.random.default_rng(0)
+        for _ in range(10):  # warm-up (numba compiles on first use)
+            env.step(rng.uniform(low, high) / 3)
+        start = time.perf_counter()
+        for _ in range(steps):
+            env.step(rng.uniform(low, high) / 3)
+        return steps / (time.perf_counter() - start), None
+    finally:
+        env.close()
+
+
+def run(quick: bool = False) -> dict:
+    steps, repeats, rs_steps = (100, 2, 100) if quick else (600, 3, 500)
+    ours, substeps = _loop_rate(steps, repeats)
+    theirs, reason = _robosuite_rate(rs_steps)
+    return {
+        "control_steps_per_s": round(ours, 1),
+        "physics_substeps_per_s": round(ours * substeps),
+        "osc_us": round(_osc_us(2000 if quick else 20000), 2),
+        "robosuite_steps_per_s": None if theirs is None else round(theirs, 1),
+        "robosuite_reason": reason,
+        "ratio_vs_robosuite": None if theirs is None else round(ours / theirs, 2),
+    }
+
+
+if __name__ == "__main__":
+    import json
+
+    print(json.dumps(run(), indent=2))
