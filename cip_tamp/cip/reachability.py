@@ -1,0 +1,75 @@
+"""Reachability of grasps: an IK solution within limits and free in the motion layer's planning scene.
+
+Why several IK solutions: the same grasp can be reached with the elbow up or down, the wrist one way
+or the other; the one kept is the best by manipulability × joint-limit penalty that is also free
+(the paper's "MV"). ``rank=False`` keeps the first free solution found (the naive-IK ablation).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+from typing import NamedTuple
+
+import numpy as np
+import pinocchio as pin
+
+from cip_tamp.cip.grasps import ObjectGrasp
+from cip_tamp.motion import PlanningScene
+from cip_tamp.robot import IKConfig, IKSolution, NoIKSolution, solve_ik
+from cip_tamp.schema import require
+
+
+@dataclass(frozen=True)
+class ReachConfig:
+    restarts: int = 8  # IK descents per grasp (the first from q_start)
+    iterations: int = 50  # per descent: converging ones took under 50 on the handles, failing ones all
+    solutions: int = 3  # distinct IK solutions ranked per grasp
+    rank: bool = True  # MV ranking; False: the first free solution (naive IK)
+    seed: int = 0
+
+    def __post_init__(self) -> None:
+        require(self.restarts >= 1, "restarts", "expected at least 1")
+        require(self.solutions >= 1, "solutions", "expected at least 1")
+        require(self.iterations >= 1, "iterations", "expected at least 1")
+
+
+class ReachableGrasp(NamedTuple):
+    index: int  # into the grasp list given
+    X_WG: pin.SE3
+    ik: IKSolution  # the configuration kept
+
+    @property
+    def score(self) -> float:
+        return self.ik.score
+
+
+class Reachability(NamedTuple):
+    reachable: list[ReachableGrasp]
+    rejected: dict[str, int]  # ik (no solution), collision (every solution collides)
+
+
+def reachable_grasps(scene: PlanningScene, grasps: Sequence[ObjectGrasp], X_WO: pin.SE3,
+                     config: ReachConfig = ReachConfig(), q_start: np.ndarray | None = None) -> Reachability:
+    """Grasps at object pose ``X_WO`` with a free in-limit IK solution, best-scored first.
+
+    The planning scene must be synced to the objects' joint positions; the fingers are open there.
+    """
+    ik = IKConfig(max_iterations=config.iterations, restarts=config.restarts, solutions=config.solutions,
+                  seed=config.seed)
+    out, rejected = [], {"ik": 0, "collision": 0}
+    for i, grasp in enumerate(grasps):
+        X_WG = grasp.in_world(X_WO)
+        try:
+            solutions = solve_ik(scene.robot, X_WG, q_start, config=ik, rank=config.rank)
+        except NoIKSolution:
+            rejected["ik"] += 1
+            continue
+        free = next((s for s in solutions if scene.is_free(s.q)), None)
+        if free is None:
+            rejected["collision"] += 1
+            continue
+        out.append(ReachableGrasp(i, X_WG, free))
+    if config.rank:
+        out.sort(key=lambda r: -r.score)
+    return Reachability(out, rejected)
