@@ -16,6 +16,7 @@ from cip_tamp.control import (
     Reason,
     SafetyConfig,
     Termination,
+    Verdict,
     encode_action,
     load_success,
     opening,
@@ -23,6 +24,7 @@ from cip_tamp.control import (
 )
 from cip_tamp.robot import IKConfig, NoIKSolution, load_robot_spec, solve_ik
 from cip_tamp.scene import Scene
+from cip_tamp.scene.articulation import Part
 from cip_tamp.world import World
 
 K_MAX = np.full(3, 300.0)
@@ -170,7 +172,8 @@ def test_held_handle_stays_held_under_a_20N_pull_along_the_approach_axis(held_dr
     assert np.linalg.norm(X_TH1.translation - X_TH0.translation) < 0.005
 
 
-def _judge(world: World, loop: ControlLoop, term: Termination, part, obj: str, pushing: bool) -> Reason:
+def _judge(world: World, term: Termination, part: Part, obj: str, pushing: bool) -> Verdict:
+    """B's verdict on the world as it is now."""
     q, _ = world.arm_state()
     ev = Evidence(q, opening(part, world.object_joint_state(part.name)[0]), bool(world.contacts(obj)), pushing)
     return term.update(ev)
@@ -181,10 +184,10 @@ def test_failure_reports_each_reason_in_a_scene_built_to_trigger_it(held_drawer)
     beta = load_success("drawer").task("drawer1")
     f = FailureConfig(contact_lost_steps=5, stuck_steps=10, timeout_steps=8)
 
-    def run(term: Termination, action_pose, gripper: float, pushing: bool, steps: int):
+    def run(term: Termination, action_pose: pin.SE3, gripper: float, pushing: bool, steps: int) -> Verdict:
         for _ in range(steps):
             _hold(loop, action_pose, gripper)
-            v = _judge(world, loop, term, part, obj, pushing)
+            v = _judge(world, term, part, obj, pushing)
             if v.done:
                 return v
         return v
@@ -214,5 +217,5 @@ def test_failure_reports_each_reason_in_a_scene_built_to_trigger_it(held_drawer)
     q[0] = UPPER[0] - 0.05
     world.set_arm_positions(q)
     loop.reset()
-    v = _judge(world, loop, Termination(SPEC, beta, f), part, obj, False)
+    v = _judge(world, Termination(SPEC, beta, f), part, obj, False)
     assert v.reason is Reason.JOINT_LIMIT and "panda_joint1" in v.detail
