@@ -82,6 +82,7 @@ class World:
         self.robot = SimRobot(self.client, robot)
         self.tactile_sensor = TactileSensor(self.client, self.robot.body, self.robot.pads, config.taxels)
         self.objects: dict[str, SimObject] = {}
+        self.observers: list[Callable[[World], None]] = []  # called after every step_physics (e.g. a recorder)
         self.reset(scene=scene, seed=scene.seed)
 
     @classmethod
@@ -137,6 +138,8 @@ class World:
                 obj.update_drives()
             p.stepSimulation(physicsClientId=self.client)
         self.time += n * self.dt
+        for observer in self.observers:
+            observer(self)
 
     def step(self, controller: TorqueController | None = None) -> Observation:
         """One control step (``physics_hz / control_hz`` physics steps), then every non-camera sensor."""
