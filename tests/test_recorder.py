@@ -15,8 +15,8 @@ def test_recorder_samples_sim_time_and_writes_gif(tmp_path):
             for _ in range(48):  # 0.2 s at 240 Hz, one physics step per call as the controllers do
                 world.step_physics(1)
         world.step_physics(24)  # detached: no more frames
-        assert len(recorder.frames) == 2
+        assert len(recorder.frames) == 3  # at t = 0, 0.1 and 0.2 s
         out = recorder.save(tmp_path / "run.gif")
     frames = iio.imread(out, index=None)
-    assert frames.shape[0] == 2 and frames.shape[-1] in (3, 4)
+    assert frames.shape[0] == 3 and frames.shape[-1] in (3, 4)
     assert [p.name for p in tmp_path.iterdir()] == ["run.gif"]

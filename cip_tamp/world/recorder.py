@@ -9,6 +9,7 @@ from __future__ import annotations
 from pathlib import Path
 
 import numpy as np
+from typing_extensions import Self
 
 from cip_tamp.atomic import write_bytes
 from cip_tamp.world.camera import CameraSpec
@@ -36,7 +37,7 @@ class Recorder:
             self.frames.append(world.render(self.camera).rgb)
             self._next += self.period
 
-    def __enter__(self) -> Recorder:
+    def __enter__(self) -> Self:
         self.world.observers.append(self)
         return self
 
