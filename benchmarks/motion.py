@@ -1,15 +1,14 @@
 """Motion figures: head and tail queries around the kitchen cabinet, door closed and open.
 
 Queries (fixed): kitchen scenes 0..7; with the door closed, the head to the door handle and the tail
-from it back to READY; with the door open at 1.4 rad, the same for the door handle and for the drawer
-handle, plus the stitched tail door → drawer: 7 per scene. A head runs from READY (IK, approach line,
-transit, timing) and tries the two wrist rolls in turn, as a grasp list would; a tail runs from that
-head's grasp (retreat, transit, timing). A tail whose head failed counts as failed. Grasps approach
-15° off horizontal (horizontal onto the drawer's horizontal bar sits at the Panda's wrist limit).
-READY is the spec's home with the shoulder pulled back 0.3 rad: the home itself lies in the open
-door's sweep in some scenes (door >= 1.2 rad). ``pybullet_planning_*``: the same transits (READY →
-our pre-grasp configuration) planned by pybullet-planning's BiRRT with PyBullet collision checks at
-its default resolution, against our transit-only planning time.
+from it back home; with the door open at 1.466 rad (the door skill's success threshold), the same for the door handle and for the drawer
+handle, plus the stitched tail door → drawer: 7 per scene. A head runs from home (IK, approach line,
+transit, timing) over ten grasp candidates (turned 0, ±0.25, ±0.5 rad about the bar × two wrist rolls), as
+a grasp list from perception would be; a tail runs from that head's grasp (retreat, transit, timing).
+A tail whose head failed counts as failed. The approach and the retreat may touch the part being
+grasped (its panel and handle); transits touch nothing. ``pybullet_planning_*``: the same transits (home → our
+pre-grasp configuration) planned by pybullet-planning's BiRRT with PyBullet collision checks at its
+default resolution, against our transit-only planning time.
 """
 
 from __future__ import annotations
@@ -17,9 +16,9 @@ from __future__ import annotations
 import time
 
 import numpy as np
+import pinocchio as pin
 
 from cip_tamp.motion import (
-    HeadPlan,
     MotionPlanningError,
     PlanningScene,
     handle_grasp,
@@ -27,13 +26,22 @@ from cip_tamp.motion import (
     plan_head,
     plan_tail,
 )
-from cip_tamp.motion.profile import CollisionConfig, PlannerProfile
+from cip_tamp.motion.profile import CollisionConfig
 from cip_tamp.robot import RobotModel, load_robot_spec
 from cip_tamp.scene import load_domain
 
-DOOR_OPEN = 1.4
-TILT = np.radians(15.0)
-ROLLS = (0.0, np.pi)
+DOOR_OPEN = 1.466  # the door skill's success threshold (domains/kitchen/success.yaml)
+
+
+def touchable(handle: str) -> frozenset[str]:
+    """The part being grasped (its handle and its panel) may be touched while approaching it."""
+    part = handle.removesuffix("_handle")
+    return frozenset({f"cabinet1/{handle}", f"cabinet1/{part}"})
+
+
+def grasp_candidates(X_WH: pin.SE3) -> list[pin.SE3]:
+    """Ten grasps turned about the bar: the kitchen's handles need oblique approaches (domains/kitchen)."""
+    return [handle_grasp(X_WH, roll, turn) for turn in (0.5, -0.5, 0.25, -0.25, 0.0) for roll in (0.0, np.pi)]
 
 
 def _queries(seeds: range) -> list[tuple[int, float, str, str | None]]:
@@ -43,18 +51,6 @@ def _queries(seeds: range) -> list[tuple[int, float, str, str | None]]:
         out += [(seed, 0.0, "door1_handle", None), (seed, DOOR_OPEN, "door1_handle", None),
                 (seed, DOOR_OPEN, "drawer1_handle", None), (seed, DOOR_OPEN, "door1_handle", "drawer1_handle")]
     return out
-
-
-def _head(ps: PlanningScene, start: np.ndarray, handle: str, profile: PlannerProfile, seed: int) -> HeadPlan:
-    """The first wrist roll that plans; the last failure if none does."""
-    X_WH = ps.link_pose("cabinet1", handle)
-    for k, roll in enumerate(ROLLS):
-        try:
-            return plan_head(ps, start, handle_grasp(X_WH, roll, TILT), profile, seed=seed)
-        except MotionPlanningError:
-            if k == len(ROLLS) - 1:
-                raise
-    raise AssertionError("unreachable")
 
 
 def _checks_per_s(scene: PlanningScene, robot: RobotModel, n: int) -> tuple[float, float]:
@@ -69,35 +65,34 @@ def _checks_per_s(scene: PlanningScene, robot: RobotModel, n: int) -> tuple[floa
 
 
 def _pybullet_planning(transits: list[tuple[np.ndarray, np.ndarray, int, float]], disabled_links) -> dict:
+    """pybullet-planning on the same transits. Its modules bind ``physicsClientId=CLIENT`` at import, so
+    ``set_client`` does not reach them: one World at a time, which PyBullet numbers 0."""
     try:
         import pybullet_planning as pp
     except ImportError as err:
         return {"pybullet_planning_median_ms": None, "pybullet_planning_reason": f"not installed ({err})"}
     from cip_tamp.world import World
 
-    times, solved, worlds = [], 0, {}
-    try:
-        for q_start, q_goal, seed, door in transits:
-            if seed not in worlds:
-                worlds[seed] = World.from_domain("kitchen", seed=seed)
-            world = worlds[seed]
-            world.set_object_joint("door1", door)
-            world.set_arm_positions(q_start)
-            pp.set_client(world.client)
+    times, solved = [], 0
+    for seed in sorted({t[2] for t in transits}):
+        with World.from_domain("kitchen", seed=seed) as world:
+            if world.client != 0:
+                return {"pybullet_planning_median_ms": None,
+                        "pybullet_planning_reason": "another PyBullet client is open; pybullet-planning only uses client 0"}
             links = world.robot.index.links
             disabled = {pair for a, b in disabled_links for pair in ((links[a], links[b]), (links[b], links[a]))}
-            start = time.perf_counter()
-            path = pp.plan_joint_motion(world.robot.body, world.robot.arm, list(q_goal),
-                                        obstacles=[o.body for o in world.objects.values()], self_collisions=True,
-                                        disabled_collisions=disabled, max_time=5.0)
-            times.append(time.perf_counter() - start)
-            solved += path is not None
-    finally:
-        for world in worlds.values():
-            world.close()
+            for q_start, q_goal, _, door in (t for t in transits if t[2] == seed):
+                world.set_object_joint("door1", door)
+                world.set_arm_positions(q_start)
+                start = time.perf_counter()
+                path = pp.plan_joint_motion(world.robot.body, world.robot.arm, list(q_goal),
+                                            obstacles=[o.body for o in world.objects.values()], self_collisions=True,
+                                            disabled_collisions=disabled, max_time=5.0)
+                times.append(time.perf_counter() - start)
+                solved += path is not None
     figures = {"pybullet_planning_median_ms": float(np.median(times) * 1e3), "pybullet_planning_solved": solved,
                "pybullet_planning_queries": len(times)}
-    if solved < len(times):  # its check_initial_end refuses at once: those calls make its median look fast
+    if solved < len(times):  # a refused or failed call returns early and makes the median look fast
         figures["pybullet_planning_reason"] = f"{len(times) - solved} queries refused or unsolved; median over all calls"
     return figures
 
@@ -106,7 +101,7 @@ def run(quick: bool = False) -> dict:
     profile = load_profile("default")
     robot = RobotModel(load_robot_spec("panda"))
     domain = load_domain("kitchen")
-    ready = np.array(robot.spec.home) + np.array([0.0, -0.3, 0.0, 0.0, 0.0, 0.0, 0.0])
+    home = np.array(robot.spec.home)
     times, failures, transits, ours, direct, checks = [], {}, [], [], 0, 0
     scenes: dict[int, PlanningScene] = {}
 
@@ -122,19 +117,21 @@ def run(quick: bool = False) -> dict:
         c0 = ps.checker.checks
         start = time.perf_counter()
         try:
-            head = _head(ps, ready, handle, profile, seed)
+            head = plan_head(ps, home, grasp_candidates(ps.link_pose("cabinet1", handle)), profile, touchable(handle),
+                             seed)
         except MotionPlanningError as err:
             failed(err, 1 if next_handle else 2)
             continue
         if next_handle is None:  # the stitched query times only its tail
             times.append(time.perf_counter() - start)
-            transits.append((ready, head.q_pregrasp, seed, door))
+            transits.append((home, head.q_pregrasp, seed, door))
             ours.append(head.path.planning_time_s)
             direct += head.path.status == "direct"
-        X_next = None if next_handle is None else handle_grasp(ps.link_pose("cabinet1", next_handle), ROLLS[0], TILT)
+        X_next = None if next_handle is None else grasp_candidates(ps.link_pose("cabinet1", next_handle))
         start = time.perf_counter()
         try:
-            plan_tail(ps, head.q_grasp, profile, next_grasp=X_next, seed=seed, q_home=ready)
+            plan_tail(ps, head.q_grasp, profile, X_next, touchable(handle), seed,
+                      next_allowed_contact=touchable(next_handle or handle))
         except MotionPlanningError as err:
             failed(err, 1)
         else:

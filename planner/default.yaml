@@ -7,7 +7,10 @@ range: 0.0                   # extension length (rad); 0 lets OMPL choose (a fif
 try_direct: true             # check the straight joint-space segment before running OMPL
 simplify: true
 simplify_steps: 30           # reduceVertices + partialShortcutPath steps (a step count keeps it deterministic)
-ik_attempts: 4               # ranked IK solutions tried per target pose
+ik_attempts: 4               # ranked IK solutions tried per target pose (after the one nearest the start)
+ik_restarts: 8               # random restarts for them (each failing one costs the IK's full iteration budget)
+ik_seeded_iterations: 150    # iteration budget of the IK seeded at the start and at home, tried first
+joint_limit_margin: 0.32     # rad kept from the joint limits (control's safety envelope blocks within sigma1 = 0.3)
 collision:
   backend: coal              # coal (through pinocchio, batched) or fcl (python-fcl)
   robot_margin: 0.001        # m the robot hulls are grown by (PyBullet collides hulls with a 1 mm margin)

@@ -6,10 +6,12 @@ import numpy as np
 import pinocchio as pin
 import pytest
 
+from cip_tamp.control import load_control_config
 from cip_tamp.errors import ConfigError
 from cip_tamp.motion import (
     GoalInCollision,
     GoalUnreachable,
+    OutsideJointLimits,
     PlannerProfile,
     PlanningScene,
     PlanningTimeout,
@@ -26,6 +28,7 @@ from cip_tamp.scene import Articulation, Box, Link, Scene, SceneObject, Shape, l
 from cip_tamp.schema import from_dict
 
 FAST = PlannerProfile(time_limit=0.3)
+MARGIN = PlannerProfile().joint_limit_margin
 
 
 @pytest.fixture(scope="module")
@@ -68,7 +71,7 @@ def test_resolution_bounds_cartesian_motion(panda, kitchen):
     assert sorted(bisection_order(9) * 9) == pytest.approx(range(1, 10))
     rng = np.random.default_rng(3)
     for _ in range(20):
-        q1, q2 = panda.random_configuration(rng), panda.random_configuration(rng)
+        q1, q2 = panda.random_configuration(rng, MARGIN), panda.random_configuration(rng, MARGIN)
         n = motion_steps(q1, q2, kitchen.lever_arms, 0.005)
         a, b = (panda.forward_kinematics(q1 + (q2 - q1) * s, "panda_hand").translation for s in (0.0, 1.0 / n))
         assert np.linalg.norm(b - a) <= 0.005
@@ -76,7 +79,7 @@ def test_resolution_bounds_cartesian_motion(panda, kitchen):
 
 def test_planned_paths_are_free_when_rechecked_densely(panda, kitchen):
     rng = np.random.default_rng(5)
-    free = [q for q in (panda.random_configuration(rng) for _ in range(60)) if kitchen.is_free(q)]
+    free = [q for q in (panda.random_configuration(rng, MARGIN) for _ in range(60)) if kitchen.is_free(q)]
     for k in range(4):
         path = plan_joint_path(kitchen, free[2 * k], free[2 * k + 1], PlannerProfile(try_direct=False), seed=k)
         for q1, q2 in zip(path.waypoints[:-1], path.waypoints[1:]):
@@ -86,7 +89,7 @@ def test_planned_paths_are_free_when_rechecked_densely(panda, kitchen):
 
 def test_same_seed_same_path(panda, kitchen):
     rng = np.random.default_rng(7)
-    a, b = [q for q in (panda.random_configuration(rng) for _ in range(20)) if kitchen.is_free(q)][:2]
+    a, b = [q for q in (panda.random_configuration(rng, MARGIN) for _ in range(20)) if kitchen.is_free(q)][:2]
     profile = PlannerProfile(try_direct=False)
     p1, p2 = (plan_joint_path(kitchen, a, b, profile, seed=11) for _ in range(2))
     assert p1.waypoints.shape == p2.waypoints.shape and np.allclose(p1.waypoints, p2.waypoints)
@@ -104,7 +107,7 @@ def test_timing_respects_limits(panda):
     limits = panda.spec.limits
     v, a = np.asarray(limits.velocity), np.asarray(limits.acceleration)
     rng = np.random.default_rng(2)
-    waypoints = np.array([panda.random_configuration(rng) for _ in range(4)])
+    waypoints = np.array([panda.random_configuration(rng, MARGIN) for _ in range(4)])
     traj = time_parameterize(waypoints, v, a)
     samples = [traj.sample(t) for t in np.linspace(0, traj.duration, 3000)]
     assert np.all(np.abs([s[1] for s in samples]) <= v + 1e-9)
@@ -123,7 +126,7 @@ def test_sync_moves_the_door_in_the_planning_scene(panda):
     q = solve_ik(panda, X_WG, np.array(panda.spec.home), config=IKConfig(seed=1))[0].q
     assert "cabinet1/door1" in {ps.owner(b) for _, b in ps.checker.colliding_pairs(q)}
     rng = np.random.default_rng(0)
-    Q = np.array([panda.random_configuration(rng) for _ in range(300)])
+    Q = np.array([panda.random_configuration(rng, MARGIN) for _ in range(300)])
     closed = [ps.checker.in_collision(x) for x in Q]
     ps.sync({"cabinet1": {"door1_hinge": 1.4}})
     assert ps.joint_positions["cabinet1"]["door1_hinge"] == 1.4
@@ -173,8 +176,22 @@ def test_blocked_query_times_out(panda):
     assert ev.check == "planner" and ev.elapsed_s >= 0.002 and ev.status == "Timeout"
 
 
+def test_goal_near_a_joint_limit_is_refused(panda, kitchen):
+    home = np.array(panda.spec.home)
+    goal = home.copy()
+    goal[0] = panda.upper[0] - MARGIN / 2
+    with pytest.raises(OutsideJointLimits) as err:
+        plan_joint_path(kitchen, home, goal, FAST)
+    assert err.value.evidence.check == "goal limits"
+
+
 def test_unreachable_goal_fails_in_ik(panda, kitchen):
     far = pin.SE3(np.eye(3), np.array([2.0, 0.0, 0.5]))
     with pytest.raises(GoalUnreachable) as err:
         plan_head(kitchen, np.array(panda.spec.home), far, FAST, seed=2)
     assert err.value.evidence.check == "ik"
+
+
+def test_joint_limit_margin_covers_the_safety_envelope():
+    # control blocks motion within sigma1 of a limit: a plan that goes there would not be followed
+    assert load_profile().joint_limit_margin >= load_control_config("panda").safety.sigma1

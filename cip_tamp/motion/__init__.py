@@ -7,6 +7,7 @@ from cip_tamp.motion.errors import (
     GoalInCollision,
     GoalUnreachable,
     MotionPlanningError,
+    OutsideJointLimits,
     PlanningTimeout,
     StartInCollision,
 )
@@ -18,7 +19,7 @@ from cip_tamp.motion.timing import Trajectory, time_parameterize
 
 __all__ = [
     "ApproachBlocked", "DisabledPairs", "Evidence", "GoalInCollision", "GoalUnreachable", "HeadPlan", "JointPath",
-    "MotionPlanningError", "PlannerProfile", "PlanningScene", "PlanningTimeout", "SelfCollisionConfig",
+    "MotionPlanningError", "OutsideJointLimits", "PlannerProfile", "PlanningScene", "PlanningTimeout", "SelfCollisionConfig",
     "StartInCollision", "TailPlan", "Trajectory", "available_profiles", "disabled_pairs", "handle_grasp",
     "load_profile", "plan_head", "plan_joint_path", "plan_tail", "time_parameterize",
 ]

@@ -8,8 +8,9 @@ The tail of one skill plans straight into the head of the next (stitching) or ba
 
 from __future__ import annotations
 
+import copy
 import time
-from collections.abc import Iterator
+from collections.abc import Iterator, Sequence
 from dataclasses import dataclass, replace
 
 import numpy as np
@@ -22,12 +23,12 @@ from cip_tamp.motion.errors import (
     GoalUnreachable,
     MotionPlanningError,
 )
-from cip_tamp.motion.ompl_planner import JointPath, plan_joint_path
+from cip_tamp.motion.ompl_planner import JointPath, plan_joint_path, within_margin
 from cip_tamp.motion.planning_scene import PlanningScene
 from cip_tamp.motion.profile import PlannerProfile
 from cip_tamp.motion.resolution import motion_steps
 from cip_tamp.motion.timing import Trajectory, time_parameterize
-from cip_tamp.robot import IKConfig, IKSolution, NoIKSolution, solve_ik
+from cip_tamp.robot import IKConfig, IKSolution, NoIKSolution, RobotModel, solve_ik
 
 
 @dataclass(frozen=True)
@@ -39,6 +40,7 @@ class HeadPlan:
     path: JointPath
     q_pregrasp: np.ndarray
     q_grasp: np.ndarray
+    X_WG: pin.SE3  # the grasp (of the candidates) that was planned to
 
 
 @dataclass(frozen=True)
@@ -72,6 +74,14 @@ def _axis(profile: PlannerProfile) -> np.ndarray:
     return a / np.linalg.norm(a)
 
 
+def _inside(robot: RobotModel, margin: float) -> RobotModel:
+    """The same model with its joint box shrunk by ``margin``: IK clips to it and samples restarts in
+    it, so every solution keeps the margin (a shallow copy: kinematics shared)."""
+    inner = copy.copy(robot)
+    inner.lower, inner.upper = robot.lower + margin, robot.upper - margin
+    return inner
+
+
 def _blocked(evidence: Evidence, t0: float, detail: str, pairs: tuple = ()) -> ApproachBlocked:
     return ApproachBlocked(replace(evidence, elapsed_s=time.perf_counter() - t0, colliding_pairs=pairs), detail)
 
@@ -85,12 +95,12 @@ def _cartesian_line(scene: PlanningScene, q0: np.ndarray, X_WG0: pin.SE3, offset
     """
     t0, cfg = time.perf_counter(), profile.approach
     n = max(1, int(np.ceil(np.linalg.norm(offset_G) / cfg.cartesian_step)))
-    ik = IKConfig(restarts=1, solutions=1)
+    ik, robot = IKConfig(restarts=1, solutions=1), _inside(scene.robot, profile.joint_limit_margin)
     waypoints, q = [q0], q0
     for k in range(1, n + 1):
         X_WG = X_WG0 * pin.SE3(np.eye(3), offset_G * k / n)
         try:
-            q_next = solve_ik(scene.robot, X_WG, q, config=ik)[0].q
+            q_next = solve_ik(robot, X_WG, q, config=ik)[0].q
         except NoIKSolution:
             raise _blocked(evidence, t0, f"IK failed {k}/{n} along the line") from None
         if np.max(np.abs(q_next - q)) > cfg.max_joint_step:
@@ -107,56 +117,76 @@ def _cartesian_line(scene: PlanningScene, q0: np.ndarray, X_WG0: pin.SE3, offset
     return np.array(waypoints)
 
 
-def _ik_candidates(scene: PlanningScene, X_WT: pin.SE3, q_seed: np.ndarray, profile: PlannerProfile, seed: int,
-                   evidence) -> Iterator[IKSolution]:
-    """The IK solution nearest the seed first (usually enough, and cheap), then up to ``ik_attempts``
-    ranked ones from random restarts -- computed only if the first is unusable."""
-    try:
-        first = solve_ik(scene.robot, X_WT, q_seed, config=IKConfig(solutions=1, seed=seed))[0]
-    except NoIKSolution as err:
-        raise GoalUnreachable(evidence("ik"), str(err)) from None
-    yield first
-    for sol in solve_ik(scene.robot, X_WT, q_seed, config=IKConfig(solutions=profile.ik_attempts, seed=seed + 1)):
-        if np.max(np.abs(sol.q - first.q)) > 1e-3:
-            yield sol
+def _ik_candidates(scene: PlanningScene, targets: Sequence[pin.SE3], q_seed: np.ndarray, profile: PlannerProfile,
+                   seed: int, evidence) -> Iterator[tuple[int, IKSolution]]:
+    """(target index, solution), cheapest first: every target's solution nearest ``q_seed``, then
+    nearest home (the arm's natural posture: a seed near an object often yields an arm folded into
+    it; both on a budget of ``ik_seeded_iterations``, which a nearby solution needs far less than), then
+    up to ``ik_attempts`` ranked ones per target from random restarts -- each stage only if
+    nothing earlier was usable. Solutions within the joint-limit margin are skipped (IK clipped to the
+    shrunk box converges far less often than IK filtered afterwards)."""
+    margin, tried, best = profile.joint_limit_margin, [], None
+    home = np.asarray(scene.robot.spec.home, dtype=float)
+    single = IKConfig(restarts=1, solutions=1, seed=seed, max_iterations=profile.ik_seeded_iterations)
+    stages = [(q_seed, single), (home, single),
+              (q_seed, IKConfig(restarts=profile.ik_restarts, solutions=profile.ik_attempts, seed=seed + 1))]
+    for start, cfg in stages:
+        for i, X_WT in enumerate(targets):
+            try:
+                solutions = solve_ik(scene.robot, X_WT, start, config=cfg)
+            except NoIKSolution as err:
+                best = err
+                continue
+            for sol in solutions:
+                if within_margin(scene, sol.q, margin) and all(np.max(np.abs(sol.q - q)) > 1e-3 for q in tried):
+                    tried.append(sol.q)
+                    yield i, sol
+    if not tried:
+        detail = str(best) if best else f"every IK solution is within {margin} rad of a joint limit"
+        raise GoalUnreachable(evidence("ik"), detail)
 
 
-def plan_head(scene: PlanningScene, q_current: np.ndarray, X_WG: pin.SE3, profile: PlannerProfile,
+def plan_head(scene: PlanningScene, q_current: np.ndarray, X_WG: pin.SE3 | Sequence[pin.SE3], profile: PlannerProfile,
               allowed_contact: frozenset[str] = frozenset(), seed: int = 0) -> HeadPlan:
-    """Plan current → pre-grasp (backed off along the approach axis) → straight approach to ``X_WG``.
+    """Plan current → pre-grasp (backed off along the approach axis) → straight approach to the grasp.
 
-    Ranked IK solutions of the pre-grasp are tried in turn; the last failure is raised if none works.
-    ``allowed_contact`` names scene links (``object/link``) the approach may touch (e.g. the handle).
+    ``X_WG`` is one grasp or a list of candidates (e.g. wrist rolls and tilts); IK solutions of their
+    pre-grasps are tried in turn and the last failure is raised if none works. ``allowed_contact``
+    names scene links (``object/link``) the approach may touch (e.g. the handle).
     """
     t0 = time.perf_counter()
     q_current = np.asarray(q_current, dtype=float)
+    grasps = [X_WG] if isinstance(X_WG, pin.SE3) else list(X_WG)
     d = profile.approach.pre_grasp_distance * _axis(profile)
-    X_WP = X_WG * pin.SE3(np.eye(3), -d)
+    pregrasps = [X * pin.SE3(np.eye(3), -d) for X in grasps]
 
     def evidence(check: str, status: str = "not run", pairs: tuple = ()) -> Evidence:
         return Evidence(q_current, X_WG, check, status, time.perf_counter() - t0, seed, pairs)
 
     failure: MotionPlanningError | None = None
-    for sol in _ik_candidates(scene, X_WP, q_current, profile, seed, evidence):
+    for i, sol in _ik_candidates(scene, pregrasps, q_current, profile, seed, evidence):
         if scene.checker.in_collision(sol.q):
             failure = GoalInCollision(evidence("goal", pairs=tuple(scene.checker.colliding_pairs(sol.q))), "pre-grasp")
             continue
         try:
-            line = _cartesian_line(scene, sol.q, X_WP, d, profile, allowed_contact, evidence("approach"))
+            line = _cartesian_line(scene, sol.q, pregrasps[i], d, profile, allowed_contact, evidence("approach"))
             path = plan_joint_path(scene, q_current, sol.q, profile, seed)
         except (ApproachBlocked, GoalInCollision) as err:  # this IK branch is unusable: try the next
             failure = err
             continue
-        return HeadPlan(_time(scene, profile, path.waypoints), _time(scene, profile, line), path, sol.q, line[-1])
+        return HeadPlan(_time(scene, profile, path.waypoints), _time(scene, profile, line), path, sol.q, line[-1],
+                        grasps[i])
     assert failure is not None
     raise failure
 
 
-def plan_tail(scene: PlanningScene, q_grasp: np.ndarray, profile: PlannerProfile, next_grasp: pin.SE3 | None = None,
-              allowed_contact: frozenset[str] = frozenset(), seed: int = 0, q_home: np.ndarray | None = None
-              ) -> TailPlan:
+def plan_tail(scene: PlanningScene, q_grasp: np.ndarray, profile: PlannerProfile,
+              next_grasp: pin.SE3 | Sequence[pin.SE3] | None = None,
+              allowed_contact: frozenset[str] = frozenset(), seed: int = 0, q_home: np.ndarray | None = None,
+              next_allowed_contact: frozenset[str] = frozenset()) -> TailPlan:
     """Retreat from the (opened) grasp along the approach axis, then go home (``q_home``, default the
-    spec's) or into the next head. ``allowed_contact`` names scene links the fingers may still touch."""
+    spec's) or into the next head. ``allowed_contact`` names scene links the fingers may still touch
+    while retreating, ``next_allowed_contact`` those the next approach may touch."""
     q_grasp = np.asarray(q_grasp, dtype=float)
     evidence = Evidence(q_grasp, next_grasp, "retreat", "not run", 0.0, seed)
     X_WG = scene.robot.forward_kinematics(q_grasp)
@@ -164,7 +194,7 @@ def plan_tail(scene: PlanningScene, q_grasp: np.ndarray, profile: PlannerProfile
     retreat = _cartesian_line(scene, q_grasp, X_WG, back, profile, allowed_contact, evidence)
     q_end = retreat[-1]
     if next_grasp is not None:
-        head = plan_head(scene, q_end, next_grasp, profile, seed=seed)
+        head = plan_head(scene, q_end, next_grasp, profile, next_allowed_contact, seed)
         return TailPlan(_time(scene, profile, retreat), head.transit, head.q_pregrasp, head)
     home = np.asarray(scene.robot.spec.home if q_home is None else q_home, dtype=float)
     path = plan_joint_path(scene, q_end, home, profile, seed)

@@ -46,6 +46,10 @@ class GoalInCollision(MotionPlanningError):
     what = "goal configuration is in collision"
 
 
+class OutsideJointLimits(MotionPlanningError):
+    what = "configuration outside the joint limits (the goal: inside them by the profile's margin)"
+
+
 class GoalUnreachable(MotionPlanningError):
     what = "goal pose is unreachable by IK"
 

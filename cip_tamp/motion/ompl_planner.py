@@ -17,7 +17,13 @@ from ompl import base as ob
 from ompl import geometric as og
 from ompl import util as ou
 
-from cip_tamp.motion.errors import Evidence, GoalInCollision, PlanningTimeout, StartInCollision
+from cip_tamp.motion.errors import (
+    Evidence,
+    GoalInCollision,
+    OutsideJointLimits,
+    PlanningTimeout,
+    StartInCollision,
+)
 from cip_tamp.motion.planning_scene import PlanningScene
 from cip_tamp.motion.profile import PlannerProfile
 from cip_tamp.motion.resolution import bisection_order, motion_steps
@@ -43,6 +49,11 @@ def motion_is_free(scene: PlanningScene, q1: np.ndarray, q2: np.ndarray) -> bool
     n = motion_steps(q1, q2, scene.lever_arms, scene.config.max_motion_between_checks)
     fractions = bisection_order(n)[:, None]
     return not scene.checker.any_in_collision(q1 + (q2 - q1) * fractions)
+
+
+def within_margin(scene: PlanningScene, q: np.ndarray, margin: float) -> bool:
+    """Is ``q`` at least ``margin`` rad inside every joint limit?"""
+    return bool(np.all(q >= scene.robot.lower + margin) and np.all(q <= scene.robot.upper - margin))
 
 
 def _vector(state, dof: int) -> np.ndarray:
@@ -73,14 +84,18 @@ def seed_ompl(seed: int) -> None:
     ou.setLogLevel(ou.LOG_WARN)
 
 
-def validate_endpoints(scene: PlanningScene, q_start: np.ndarray, q_goal: np.ndarray, seed: int, t0: float) -> None:
-    """Raise at once if the start or the goal is out of limits or in collision."""
-    for q, check, error in ((q_start, "start", StartInCollision), (q_goal, "goal", GoalInCollision)):
-        inside = scene.robot.within_limits(q)
-        if not inside or scene.checker.in_collision(q):
-            pairs = tuple(scene.checker.colliding_pairs(q)) if inside else ()
-            evidence = Evidence(q_start, q_goal, check, "not run", time.perf_counter() - t0, seed, pairs)
-            raise error(evidence, "" if inside else "outside the joint limits")
+def validate_endpoints(scene: PlanningScene, q_start: np.ndarray, q_goal: np.ndarray, margin: float, seed: int,
+                       t0: float) -> None:
+    """Raise at once if the start is out of limits, the goal within ``margin`` of one, or either collides.
+
+    The start may sit near a limit (it is where the robot is); paths then only move away from it."""
+    for q, check, error, m in ((q_start, "start", StartInCollision, 0.0), (q_goal, "goal", GoalInCollision, margin)):
+        if not within_margin(scene, q, m - 1e-9):
+            evidence = Evidence(q_start, q_goal, f"{check} limits", "not run", time.perf_counter() - t0, seed)
+            raise OutsideJointLimits(evidence, f"{check}, margin {m:.2f} rad")
+        if scene.checker.in_collision(q):
+            pairs = tuple(scene.checker.colliding_pairs(q))
+            raise error(Evidence(q_start, q_goal, check, "not run", time.perf_counter() - t0, seed, pairs))
 
 
 def plan_joint_path(scene: PlanningScene, q_start: np.ndarray, q_goal: np.ndarray, profile: PlannerProfile,
@@ -88,7 +103,8 @@ def plan_joint_path(scene: PlanningScene, q_start: np.ndarray, q_goal: np.ndarra
     """A collision-free path q_start → q_goal, or a typed :class:`MotionPlanningError`."""
     t0, checks0 = time.perf_counter(), scene.checker.checks
     q_start, q_goal = np.asarray(q_start, dtype=float), np.asarray(q_goal, dtype=float)
-    validate_endpoints(scene, q_start, q_goal, seed, t0)
+    margin = profile.joint_limit_margin
+    validate_endpoints(scene, q_start, q_goal, margin, seed, t0)
     if profile.try_direct and motion_is_free(scene, q_start, q_goal):
         return JointPath(np.stack([q_start, q_goal]), "direct", time.perf_counter() - t0, seed,
                          scene.checker.checks - checks0)
@@ -96,9 +112,11 @@ def plan_joint_path(scene: PlanningScene, q_start: np.ndarray, q_goal: np.ndarra
     dof = scene.robot.spec.dof
     space = ob.RealVectorStateSpace(dof)
     bounds = ob.RealVectorBounds(dof)
+    low = np.minimum(scene.robot.lower + margin, q_start)  # a start near a limit stays inside the bounds
+    high = np.maximum(scene.robot.upper - margin, q_start)
     for i in range(dof):
-        bounds.setLow(i, float(scene.robot.lower[i]))
-        bounds.setHigh(i, float(scene.robot.upper[i]))
+        bounds.setLow(i, float(low[i]))
+        bounds.setHigh(i, float(high[i]))
     space.setBounds(bounds)
     setup = og.SimpleSetup(space)
     checker = scene.checker

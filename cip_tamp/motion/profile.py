@@ -66,7 +66,10 @@ class ApproachConfig:
 
 @dataclass(frozen=True)
 class PlannerProfile:
-    """One motion-planning profile; ``range`` 0 lets OMPL choose the extension length."""
+    """One motion-planning profile; ``range`` 0 lets OMPL choose the extension length.
+
+    ``joint_limit_margin`` (rad) keeps planned configurations off the joint limits: control's safety
+    envelope blocks any motion within its σ1 of a limit, so a plan that goes there is not followed."""
 
     algorithm: Algorithm = "RRTConnect"
     time_limit: float = 1.0
@@ -75,6 +78,9 @@ class PlannerProfile:
     simplify: bool = True
     simplify_steps: int = 30
     ik_attempts: int = 4
+    ik_restarts: int = 8
+    ik_seeded_iterations: int = 150
+    joint_limit_margin: float = 0.32
     collision: CollisionConfig = field(default_factory=CollisionConfig)
     timing: TimingConfig = field(default_factory=TimingConfig)
     approach: ApproachConfig = field(default_factory=ApproachConfig)
@@ -85,6 +91,9 @@ class PlannerProfile:
         require(self.range >= 0.0, "range", "expected >= 0 (0: OMPL's default)")
         require(self.simplify_steps >= 0, "simplify_steps", "expected >= 0")
         require(self.ik_attempts >= 1, "ik_attempts", "expected at least 1")
+        require(self.ik_restarts >= 1, "ik_restarts", "expected at least 1")
+        require(self.ik_seeded_iterations >= 10, "ik_seeded_iterations", "expected at least 10")
+        require(0.0 <= self.joint_limit_margin < 1.0, "joint_limit_margin", "expected 0-1 rad")
 
 
 def profiles_dir() -> Path:

@@ -9,6 +9,7 @@ joint i, over sampled configurations) gives as many checks as needed, and no mor
 from __future__ import annotations
 
 from collections.abc import Sequence
+from functools import lru_cache
 
 import numpy as np
 import pinocchio as pin
@@ -47,8 +48,10 @@ def motion_steps(q1: np.ndarray, q2: np.ndarray, radii: np.ndarray, max_motion: 
     return max(1, int(np.ceil(float(np.abs(np.asarray(q2) - np.asarray(q1)) @ radii) / max_motion)))
 
 
+@lru_cache(maxsize=1024)
 def bisection_order(n: int) -> np.ndarray:
-    """Fractions k/n (k = 1..n) ordered coarse-to-fine, so a collision in the middle is found early."""
+    """Fractions k/n (k = 1..n) ordered coarse-to-fine, so a collision in the middle is found early
+    (cached: edges of similar length recur; the array is read-only)."""
     order, seen, level = [], set(), 1
     while len(order) < n:
         level *= 2
@@ -59,4 +62,6 @@ def bisection_order(n: int) -> np.ndarray:
                 order.append(idx)
         if level > 4 * n:
             order += [k for k in range(1, n + 1) if k not in seen]
-    return np.array(order[:n]) / n
+    fractions = np.array(order[:n]) / n
+    fractions.flags.writeable = False
+    return fractions
