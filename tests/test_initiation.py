@@ -152,3 +152,12 @@ def test_bad_initiation_data_is_refused_in_one_line(change, field):
         GraspInitiationSet.from_dict(data)
     assert f"'{field}'" in str(err.value) and "\n" not in str(err.value)
     assert FEATURES[0] == "x"
+
+
+def test_grasps_command_writes_a_picture(tmp_path, capsys):
+    from cip_tamp.cli.main import main
+
+    out = tmp_path / "lever.png"
+    assert main(["grasps", "--domain", "lever", "--trials", "4", "--out", str(out)]) == 0
+    assert out.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    assert "reachable grasps of" in capsys.readouterr().out

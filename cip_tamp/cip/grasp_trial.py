@@ -15,6 +15,8 @@ from typing import NamedTuple
 import numpy as np
 import pinocchio as pin
 
+from cip_tamp.cip.grasp_search import GraspSearch
+from cip_tamp.cip.initiation import GraspInitiationSet, Outcome
 from cip_tamp.control import ControlLoop, encode_action
 from cip_tamp.schema import require
 
@@ -71,3 +73,16 @@ def try_grasp(loop: ControlLoop, part: str, q: np.ndarray, config: TrialConfig =
     if slip > config.max_slip:
         return TrialResult(False, "slipped", slip, motion)
     return TrialResult(True, "held", slip, motion)
+
+
+def learn_from_trials(loop: ControlLoop, part: str, search: GraspSearch, trials: int
+                      ) -> tuple[GraspInitiationSet, list[TrialResult]]:
+    """An initiation set over ``search``'s reachable grasps, trained on hold trials of the best ``trials``.
+
+    Why: before a skill has run, whether the hand holds the handle at all is the outcome one can
+    measure; the classifier then gives every reachable grasp a probability of holding.
+    """
+    grasps = [search.grasps[r.index] for r in search.reachable]
+    results = [try_grasp(loop, part, r.ik.q) for r in search.reachable[:trials]]
+    outcomes = [Outcome(i, t.held, t.reason, f"slip {t.slip * 1000:.1f} mm") for i, t in enumerate(results)]
+    return GraspInitiationSet(grasps, outcomes=outcomes), results

@@ -11,7 +11,7 @@ import sys
 from collections.abc import Callable
 
 from cip_tamp import __version__
-from cip_tamp.cli import bench, info, plan, skills
+from cip_tamp.cli import bench, grasps, info, plan, skills
 from cip_tamp.errors import CipTampError
 
 Command = tuple[Callable[[argparse.ArgumentParser], None], Callable[[argparse.Namespace], int]]
@@ -19,6 +19,7 @@ Command = tuple[Callable[[argparse.ArgumentParser], None], Callable[[argparse.Na
 COMMANDS: dict[str, tuple[str, Command]] = {
     "info": ("list the robots and domains this installation knows", (info.add_arguments, info.run)),
     "bench": ("run a benchmark and print its figures", (bench.add_arguments, bench.run)),
+    "grasps": ("draw a part's perceived, reachable grasps coloured by probability", (grasps.add_arguments, grasps.run)),
     "plan": ("plan a PDDL goal over the skill library and print the plan", (plan.add_arguments, plan.run)),
     "skills": ("list, show, validate or register skills", (skills.add_arguments, skills.run)),
 }

@@ -1,0 +1,64 @@
+"""A picture of grasp candidates: the part's cloud and gripper frames coloured by probability.
+
+Why a picture: a wrong frame (approach along the bar, fingers through the door) is obvious at a
+glance and invisible in a table of quaternions.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt
+import numpy as np
+import pinocchio as pin
+
+from cip_tamp.perception.cloud import PartCloud
+from cip_tamp.perception.gripper import GripperModel
+
+
+def gripper_lines(gripper: GripperModel) -> np.ndarray:
+    """A U-shaped sketch of the open gripper in its frame: (segments, 2, 3)."""
+    w, tip = gripper.max_width / 2, gripper.closing_max[2]
+    root = min(float(p.vertices[:, 2].min()) for p in gripper.pieces[1:]) if len(gripper.pieces) > 1 else -0.05
+    stem = root - 0.4 * (tip - root)
+    return np.array([[[0, -w, root], [0, w, root]], [[0, -w, root], [0, -w, tip]], [[0, w, root], [0, w, tip]],
+                     [[0, 0, root], [0, 0, stem]]])
+
+
+def plot_grasps(path: Path | str, cloud: PartCloud, poses: Sequence[pin.SE3], probabilities: np.ndarray,
+                gripper: GripperModel, title: str, others: Sequence[pin.SE3] = (), label: str = "probability") -> None:
+    """Write a PNG with two views: from the robot's side (-x, slightly above) and obliquely from above."""
+    sketch = gripper_lines(gripper)
+    centre = cloud.points.mean(axis=0)
+    scene = cloud.scene[np.linalg.norm(cloud.scene - centre, axis=1) < 0.12]
+    fig = plt.figure(figsize=(13, 6.5))
+    cmap = plt.get_cmap("RdYlGn")
+    for k, (elev, azim) in enumerate(((10, 180), (45, 220))):
+        ax = fig.add_subplot(1, 2, k + 1, projection="3d")
+        ax.scatter(*scene[::2].T, s=0.5, c="0.7", alpha=0.4)
+        ax.scatter(*cloud.points.T, s=2, c="tab:blue")
+        for X in others:
+            for a, b in sketch:
+                ax.plot(*np.column_stack([X.act(a), X.act(b)]), color="0.5", lw=0.4, alpha=0.5)
+        for X, prob in sorted(zip(poses, probabilities), key=lambda xp: xp[1]):
+            for a, b in sketch:
+                ax.plot(*np.column_stack([X.act(a), X.act(b)]), color=cmap(float(prob)), lw=1.2)
+        r = 0.09
+        ax.set_xlim(centre[0] - r, centre[0] + r)
+        ax.set_ylim(centre[1] - r, centre[1] + r)
+        ax.set_zlim(centre[2] - r, centre[2] + r)
+        ax.set_box_aspect((1, 1, 1))
+        ax.view_init(elev=elev, azim=azim)
+        ax.locator_params(nbins=4)
+        ax.set_xlabel("x (m)")
+        ax.set_ylabel("y (m)")
+        ax.set_zlabel("z (m)")
+    fig.subplots_adjust(left=0.0, right=0.9, bottom=0.02, top=0.92, wspace=0.0)
+    fig.colorbar(plt.cm.ScalarMappable(norm=plt.Normalize(0, 1), cmap=cmap), ax=fig.axes, shrink=0.5, label=label)
+    fig.suptitle(title)
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
