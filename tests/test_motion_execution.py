@@ -1,39 +1,72 @@
-"""Plans executed in PyBullet through the joint-impedance tracker: a head then tail round trip."""
+"""Plans executed in PyBullet through the joint-impedance tracker: head then tail, and stitching."""
 
 from __future__ import annotations
 
 import numpy as np
+import pinocchio as pin
 import pytest
 
 from cip_tamp.control import ControlLoop
 from cip_tamp.motion import PlanningScene, handle_grasp, load_profile, plan_head, plan_tail
-from cip_tamp.motion.execute import execute_head, execute_tail
+from cip_tamp.motion.execute import ExecutionReport, execute_head, execute_tail, sync_from_world
 from cip_tamp.robot import RobotModel
 from cip_tamp.world import World
 
 
-@pytest.mark.parametrize("door", [0.0, 1.4])
-def test_head_then_tail_round_trip_never_touches_the_cabinet(door):
+def _grasps(X_WH: pin.SE3) -> list[pin.SE3]:
+    return [handle_grasp(X_WH, roll, turn) for turn in (0.5, -0.5, 0.25, -0.25) for roll in (0.0, np.pi)]
+
+
+def _touchable(part: str) -> frozenset[str]:
+    return frozenset({f"cabinet1/{part}", f"cabinet1/{part}_handle"})
+
+
+def _check(reports: list[ExecutionReport]) -> None:
+    for r in reports:
+        assert r.max_tracking_error < 0.05, r
+        if r.phase == "transit":  # outside approach and contact: no touch at all, and on target
+            assert not r.touches and r.final_error < 0.005, r
+        elif not r.touches:
+            assert r.final_error < 0.005, r
+
+
+@pytest.fixture
+def kitchen():
     world = World.from_domain("kitchen", seed=0)
-    try:
-        world.set_object_joint("door1", door)
-        home = np.array(world.robot.spec.home)
-        loop = ControlLoop(world)
-        robot = RobotModel(world.robot.spec)
-        ps = PlanningScene(robot, world.scene)
-        ps.sync({name: obj.joint_positions() for name, obj in world.objects.items()})
-        profile = load_profile()
-        X_WH = ps.link_pose("cabinet1", "door1_handle")
-        grasps = [handle_grasp(X_WH, roll, np.radians(tilt)) for tilt in (15.0, -15.0) for roll in (0.0, np.pi)]
-        head = plan_head(ps, world.arm_state()[0], grasps, profile, seed=0)
-        reports = execute_head(loop, head)
-        assert np.linalg.norm(world.proprioception().X_WT.translation - head.X_WG.translation) < 0.005
-        tail = plan_tail(ps, world.arm_state()[0], profile, seed=0)
-        reports += execute_tail(loop, tail)
-        for r in reports:
-            assert r.max_tracking_error < 0.05 and r.final_error < 0.005, r
-            if r.phase == "transit":  # outside approach and contact: no touch at all
-                assert not r.touches, r
-        assert np.max(np.abs(world.arm_state()[0] - home)) < 0.005
-    finally:
-        world.close()
+    yield world, ControlLoop(world), PlanningScene(RobotModel(world.robot.spec), world.scene), load_profile()
+    world.close()
+
+
+@pytest.mark.parametrize("door", [0.0, 1.466])
+def test_head_then_tail_round_trip_never_touches_the_cabinet(kitchen, door):
+    world, loop, ps, profile = kitchen
+    world.set_object_joint("door1", door)
+    loop.reset()
+    sync_from_world(ps, world)
+    assert ps.joint_positions["cabinet1"]["door1_hinge"] == pytest.approx(door)
+    head = plan_head(ps, world.arm_state()[0], _grasps(ps.link_pose("cabinet1", "door1_handle")), profile,
+                     _touchable("door1"), seed=0)
+    reports = execute_head(loop, head)
+    assert np.linalg.norm(world.proprioception().X_WT.translation - head.X_WG.translation) < 0.005
+    tail = plan_tail(ps, world.arm_state()[0], profile, allowed_contact=_touchable("door1"), seed=0)
+    reports += execute_tail(loop, tail)
+    _check(reports)
+    assert np.max(np.abs(world.arm_state()[0] - np.array(world.robot.spec.home))) < 0.005
+
+
+def test_tail_stitches_into_the_next_head(kitchen):
+    world, loop, ps, profile = kitchen
+    world.set_object_joint("door1", 1.466)
+    loop.reset()
+    sync_from_world(ps, world)
+    head = plan_head(ps, world.arm_state()[0], _grasps(ps.link_pose("cabinet1", "door1_handle")), profile,
+                     _touchable("door1"), seed=0)
+    reports = execute_head(loop, head)
+    drawer = _grasps(ps.link_pose("cabinet1", "drawer1_handle"))
+    tail = plan_tail(ps, world.arm_state()[0], profile, drawer, _touchable("door1"), seed=0,
+                     next_allowed_contact=_touchable("drawer1"))
+    assert tail.next_head is not None and np.allclose(tail.transit.waypoints[-1], tail.next_head.q_pregrasp)
+    reports += execute_tail(loop, tail)
+    _check(reports)
+    # an oblique grasp of the drawer's bar (3 cm standoff) presses a fingertip on the drawer front
+    assert np.linalg.norm(world.proprioception().X_WT.translation - tail.next_head.X_WG.translation) < 0.01

@@ -12,7 +12,9 @@ import numpy as np
 
 from cip_tamp.control import ControlLoop, JointTrajectory
 from cip_tamp.motion.approach import HeadPlan, TailPlan
+from cip_tamp.motion.planning_scene import PlanningScene
 from cip_tamp.motion.timing import Trajectory
+from cip_tamp.world import World
 
 Touch = tuple[str, str, str]  # robot link, object, object link
 
@@ -24,6 +26,11 @@ class ExecutionReport:
     max_tracking_error: float  # rad, largest |q − q_d| over joints and control steps
     final_error: float  # rad, at the end (after settling)
     touches: frozenset[Touch]
+
+
+def sync_from_world(scene: PlanningScene, world: World) -> None:
+    """Bring the planning scene's doors and drawers to the joint positions the world reports."""
+    scene.sync({name: obj.joint_positions() for name, obj in world.objects.items()})
 
 
 def execute(loop: ControlLoop, trajectory: Trajectory, phase: str, settle: float = 0.2) -> ExecutionReport:

@@ -8,6 +8,7 @@ joint i, over sampled configurations) gives as many checks as needed, and no mor
 
 from __future__ import annotations
 
+from collections import deque
 from collections.abc import Sequence
 from functools import lru_cache
 
@@ -50,18 +51,16 @@ def motion_steps(q1: np.ndarray, q2: np.ndarray, radii: np.ndarray, max_motion: 
 
 @lru_cache(maxsize=1024)
 def bisection_order(n: int) -> np.ndarray:
-    """Fractions k/n (k = 1..n) ordered coarse-to-fine, so a collision in the middle is found early
-    (cached: edges of similar length recur; the array is read-only)."""
-    order, seen, level = [], set(), 1
-    while len(order) < n:
-        level *= 2
-        for k in range(1, level, 2):
-            idx = int(np.ceil(k * n / level))
-            if 1 <= idx <= n and idx not in seen:
-                seen.add(idx)
-                order.append(idx)
-        if level > 4 * n:
-            order += [k for k in range(1, n + 1) if k not in seen]
-    fractions = np.array(order[:n]) / n
+    """Fractions k/n (k = 1..n): the end first, then midpoints coarse-to-fine (breadth first), so a
+    collision anywhere is found early. Cached (edges of similar length recur); read-only."""
+    order, intervals = [n], deque([(0, n)])
+    while intervals:
+        lo, hi = intervals.popleft()
+        if hi - lo < 2:
+            continue
+        mid = (lo + hi) // 2
+        order.append(mid)
+        intervals.extend(((lo, mid), (mid, hi)))
+    fractions = np.array(order, dtype=float) / n
     fractions.flags.writeable = False
     return fractions
