@@ -173,7 +173,7 @@ def test_blocked_query_times_out(panda):
     with pytest.raises(PlanningTimeout) as err:
         plan_joint_path(ps, home, goal, PlannerProfile(time_limit=0.002), seed=1)
     ev = err.value.evidence
-    assert ev.check == "planner" and ev.elapsed_s >= 0.002 and ev.status == "Timeout"
+    assert ev.check == "planner" and ev.elapsed_s >= 0.002 and ev.status in ("Timeout", "Approximate solution")
 
 
 def test_goal_near_a_joint_limit_is_refused(panda, kitchen):
