@@ -1,7 +1,7 @@
 # Default motion-planning profile (see docs/motion.md). Every key is optional; these are the defaults
 # written out so a user sees what can be tuned.
 description: RRTConnect, straight line first, fixed-step shortcutting; coal collision checking.
-algorithm: RRTConnect        # also RRT, RRTstar, InformedRRTstar, PRM, PRMstar, BITstar, AORRTC
+algorithm: RRTConnect        # also RRT, RRTstar, InformedRRTstar, PRM, PRMstar, BITstar
 time_limit: 1.0              # s per joint-space query; optimising planners use all of it
 range: 0.0                   # extension length (rad); 0 lets OMPL choose (a fifth of the space's extent)
 try_direct: true             # check the straight joint-space segment before running OMPL

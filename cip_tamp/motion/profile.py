@@ -15,7 +15,7 @@ from cip_tamp.motion.self_collision import SelfCollisionConfig
 from cip_tamp.paths import data_dir
 from cip_tamp.schema import load_yaml, require
 
-Algorithm = Literal["RRTConnect", "RRT", "RRTstar", "InformedRRTstar", "PRM", "PRMstar", "BITstar", "AORRTC"]
+Algorithm = Literal["RRTConnect", "RRT", "RRTstar", "InformedRRTstar", "PRM", "PRMstar", "BITstar"]
 
 
 @dataclass(frozen=True)
