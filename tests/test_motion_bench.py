@@ -2,9 +2,12 @@
 
 from __future__ import annotations
 
+import pytest
+
 from cip_tamp.cli.bench import load
 
 
+@pytest.mark.filterwarnings("ignore::DeprecationWarning")  # pybullet-planning imports scipy.spatial.kdtree
 def test_motion_benchmark_quick_run():
     figures = load("motion").run(quick=True)
     for key in ("queries", "success_rate", "median_ms", "p95_ms", "collision_checks_per_s",
