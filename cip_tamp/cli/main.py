@@ -11,7 +11,7 @@ import sys
 from collections.abc import Callable
 
 from cip_tamp import __version__
-from cip_tamp.cli import bench, grasps, info, plan, skills
+from cip_tamp.cli import bench, grasps, info, plan, plot, skills, sweep, train
 from cip_tamp.errors import CipTampError
 
 Command = tuple[Callable[[argparse.ArgumentParser], None], Callable[[argparse.Namespace], int]]
@@ -22,6 +22,9 @@ COMMANDS: dict[str, tuple[str, Command]] = {
     "grasps": ("draw a part's perceived, reachable grasps coloured by probability", (grasps.add_arguments, grasps.run)),
     "plan": ("plan a PDDL goal over the skill library and print the plan", (plan.add_arguments, plan.run)),
     "skills": ("list, show, validate or register skills", (skills.add_arguments, skills.run)),
+    "train": ("train a CIP policy (TD3, BC + Q-filter) and save it as a skill", (train.add_arguments, train.run)),
+    "plot": ("plot learning curves (success, joint-limit rate) of training runs", (plot.add_arguments, plot.run)),
+    "sweep": ("run tasks x ablations x seeds on Ray and aggregate them", (sweep.add_arguments, sweep.run)),
 }
 
 

@@ -1,0 +1,30 @@
+"""``cip-tamp train --task door --ablation cip_bc --episodes 50 --seed 0 --out runs/door-cip_bc-0``.
+
+Trains one CIP policy with TD3 (+ BC and Q-filter when the ablation has demonstrations), evaluates
+every ``--eval-every`` episodes, checkpoints atomically (``--resume`` continues a killed run exactly) and
+saves the result as a skill in ``<out>/skill`` (and in ``--skill-out``, e.g. ``skills/open_door``).
+"""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+
+from cip_tamp.learning.cli_args import add_dataclass_arguments, dataclass_from_args
+from cip_tamp.learning.trainer import TrainArgs, Trainer
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    add_dataclass_arguments(parser, TrainArgs)
+    parser.add_argument("--skill-out", default=None, help="also save the trained skill to this folder")
+
+
+def run(args: argparse.Namespace) -> int:
+    trainer = Trainer(dataclass_from_args(TrainArgs, args))
+    state = trainer.train()
+    if args.skill_out:
+        trainer.save_skill(Path(args.skill_out))
+    last = state.metrics[-1] if state.metrics else {}
+    print(f"episodes {state.episode}  env steps {state.env_steps}  eval success {last.get('success_rate')}  "
+          f"joint-limit rate {last.get('joint_limit_rate')}  wall {last.get('wall_time')} s  -> {trainer.out}")
+    return 0

@@ -1,0 +1,216 @@
+"""The Gymnasium environment family: one CIP contact task × one ablation, on the PyBullet world.
+
+Observation (``OBSERVATION_NAMES``, 35 floats): arm joints q (7, rad) and q̇/10 (7), TCP position (3, m,
+robot base frame) and orientation (6: the first two columns of R), gripper width (1, m), finger-pad
+taxels (2 × 3, N/40), the part's fraction of travel (1; 0 closed, 1 open) and its joint velocity (1),
+and the handle's position relative to the TCP (3, m). Action: the 13-D impedance action of
+:mod:`cip_tamp.control.action` in [−1, 1]. Control at 20 Hz; an episode ends on β (success), on B
+(joint limit, contact lost, stuck -- terminated) or after ``Task.horizon`` steps (truncated, 5 s).
+
+Reset (``options`` may pin ``scene_seed``): a scene drawn from the domain, parts named in
+``Task.preset_open`` set open, then the start: at home with the hand open (``e2e``), or at a grasp on the
+handle chosen uniformly or by the initiation set (UCB while ``learn_initiation``, else its most
+probable grasp), with naive or ranked IK, reached by ``start_mode`` (see :mod:`cip_tamp.learning.head`)
+and closed. With ``learn_initiation`` each episode's β/B verdict is recorded in the initiation set.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from typing import ClassVar
+
+import gymnasium as gym
+import numpy as np
+
+from cip_tamp.cip.initiation import GraspInitiationSet
+from cip_tamp.control import (
+    ControlLoop,
+    Evidence,
+    FailureConfig,
+    Reason,
+    SuccessConfig,
+    Termination,
+    load_control_config,
+    opening,
+)
+from cip_tamp.learning.grasps import GraspCandidate, NoReachableGrasp, choose_reachable, object_grasps, reach
+from cip_tamp.learning.head import StartMode, move_to_grasp
+from cip_tamp.learning.rewards import RewardConfig, potential, reward
+from cip_tamp.learning.tasks import ABLATIONS, TASKS, ablation, task
+from cip_tamp.motion import PlanningScene, load_profile
+from cip_tamp.world import World
+
+OBSERVATION_NAMES: tuple[str, ...] = (
+    *(f"q{i}" for i in range(7)), *(f"dq{i}" for i in range(7)), "tcp_x", "tcp_y", "tcp_z",
+    *(f"tcp_r{r}{c}" for c in range(2) for r in range(3)), "gripper_width",
+    *(f"taxel_{f}{k}" for f in ("l", "r") for k in range(3)), "part_fraction", "part_velocity",
+    "handle_dx", "handle_dy", "handle_dz",
+)
+ACTION_NAMES: tuple[str, ...] = ("dx", "dy", "dz", "rx", "ry", "rz", "kpx", "kpy", "kpz", "krx", "kry", "krz",
+                                 "gripper")
+CLOSE_STEPS = 8  # control steps holding still while Γ closes on the handle
+PRESET_FRACTION = 0.9  # where preset-open parts are put (above the 'open' predicate's 0.8)
+SCENE_DRAWS = 20  # scene draws tried before giving up on finding a reachable grasp
+PUSHING = 0.05  # |Δp| action entries above this count as pushing for B's stuck test
+
+
+def env_id(task_name: str, ablation_name: str) -> str:
+    return f"cip_tamp/{task_name}-{ablation_name}-v0"
+
+
+class CipEnv(gym.Env):
+    metadata: ClassVar[dict] = {"render_modes": []}
+
+    def __init__(self, task_name: str, ablation_name: str, start_mode: StartMode = "teleport",
+                 reward_config: RewardConfig | None = None, learn_initiation: bool = True,
+                 robot: str = "panda") -> None:
+        self.task, self.ablation = task(task_name), ablation(ablation_name)
+        self.start_mode, self.learn_initiation = start_mode, learn_initiation
+        self.reward_config = reward_config or RewardConfig()
+        self.world = World.from_domain(self.task.domain, seed=0, robot=robot)
+        cfg = load_control_config(robot)
+        cfg = dataclasses.replace(cfg, safety=dataclasses.replace(cfg.safety, enabled=self.ablation.safety))
+        self.loop = ControlLoop(self.world, cfg)
+        self.profile = load_profile("default")
+        self.initiation = GraspInitiationSet(object_grasps(self._handle_link()))
+        home = self.ablation.start == "home"
+        never = self.task.horizon + 1  # e2e holds nothing at first: no contact-lost or stuck test
+        self.failure = FailureConfig(timeout_steps=self.task.horizon,
+                                     contact_lost_steps=never if home else FailureConfig.contact_lost_steps,
+                                     stuck_steps=never if home else FailureConfig.stuck_steps)
+        self.observation_space = gym.spaces.Box(-np.inf, np.inf, (len(OBSERVATION_NAMES),), np.float32)
+        self.action_space = gym.spaces.Box(-1.0, 1.0, (len(ACTION_NAMES),), np.float32)
+        self.grasp: GraspCandidate | None = None
+        self._bind_scene()
+
+    # ---- scene -----------------------------------------------------------------------------------
+    def _bind_scene(self) -> None:
+        self.scene_object, self.part = self.world.scene.part(self.task.part)
+        travel = abs(self.part.open - self.part.closed)
+        self.termination = Termination(self.world.robot.spec,
+                                       SuccessConfig(self.part.name, self.task.success_fraction * travel),
+                                       self.failure)
+
+    def _handle_link(self):
+        obj, part = self.world.scene.part(self.task.part)
+        return obj.articulation.link(part.handle_link)
+
+    def handle_position(self) -> np.ndarray:
+        return self.world.link_pose(self.scene_object.name, self.part.handle_link).translation
+
+    def fraction(self) -> float:
+        q, _ = self.world.object_joint_state(self.part.name)
+        return float(np.clip(opening(self.part, q) / abs(self.part.open - self.part.closed), -1.0, 2.0))
+
+    def held(self) -> bool:
+        return self.loop.gripper.grasp(self.scene_object.name, self.part.handle_link).held
+
+    def planning_scene(self) -> PlanningScene:
+        joints = {o.name: o.joint_positions() for o in self.world.objects.values()}
+        return PlanningScene(self.loop.model, self.world.scene, self.profile.collision, joints)
+
+    # ---- Gymnasium API ---------------------------------------------------------------------------
+    def reset(self, *, seed: int | None = None, options: dict | None = None) -> tuple[np.ndarray, dict]:
+        super().reset(seed=seed)
+        options = options or {}
+        scene_seed = int(options.get("scene_seed", self.np_random.integers(2**31 - 1)))
+        for _ in range(SCENE_DRAWS):
+            try:
+                self._reset_scene(scene_seed)
+                break
+            except NoReachableGrasp:  # outside every grasp's reach: not this skill's initiation set
+                scene_seed = int(self.np_random.integers(2**31 - 1))
+        else:
+            raise NoReachableGrasp(f"no reachable grasp in {SCENE_DRAWS} scenes of '{self.task.domain}'")
+        self.termination.reset()
+        self._phi = self._potential()
+        self._fraction = self.fraction()
+        return self._observe(), {"scene_seed": scene_seed, "grasp": None if self.grasp is None else self.grasp.index}
+
+    def _reset_scene(self, scene_seed: int) -> None:
+        self.world.reset(seed=scene_seed)
+        self._bind_scene()
+        for name in self.task.preset_open:
+            _, part = self.world.scene.part(name)
+            self.world.set_object_joint(name, part.closed + PRESET_FRACTION * (part.open - part.closed))
+        self.loop.reset()
+        self.grasp = None
+        if self.ablation.start == "grasp":
+            self._start_at_grasp(scene_seed)
+
+    def _start_at_grasp(self, scene_seed: int) -> None:
+        ps = self.planning_scene()
+        X_WH = self.world.link_pose(self.scene_object.name, self.part.handle_link)
+        allowed = frozenset({f"{self.scene_object.name}/{self.part.handle_link}"})
+        if self.ablation.ucb:
+            def choose(available: list[int]) -> int:
+                return self.initiation.select(available, evaluation=not self.learn_initiation)
+        else:
+            def choose(available: list[int]) -> int:
+                return available[int(self.np_random.integers(len(available)))]
+        self.grasp = choose_reachable(
+            choose, lambda i: reach(ps, self.profile, X_WH, allowed, self.ablation.ranked_ik, scene_seed, i),
+            len(self.initiation.grasps))
+        move_to_grasp(self.loop, self.start_mode, ps, self.profile, self.grasp.q_pregrasp, self.grasp.q, scene_seed)
+        hold = np.zeros(len(ACTION_NAMES))
+        hold[12] = 1.0
+        for _ in range(CLOSE_STEPS):
+            self.loop.step(hold)
+        self.loop.safety.counters = type(self.loop.safety.counters)()
+
+    def step(self, action: np.ndarray) -> tuple[np.ndarray, float, bool, bool, dict]:
+        action = np.asarray(action, dtype=float)
+        self.loop.step(action)
+        q, _ = self.world.arm_state()
+        held = self.held()
+        fraction = self.fraction()
+        travel = abs(self.part.open - self.part.closed)
+        verdict = self.termination.update(Evidence(q, fraction * travel, held,
+                                                   bool(np.max(np.abs(action[:3])) > PUSHING)))
+        phi = self._potential(held)
+        r = reward(self.reward_config, self._fraction, fraction, self._phi, phi, verdict.success)
+        self._phi, self._fraction = phi, fraction
+        terminated = verdict.done and verdict.reason is not Reason.TIMEOUT
+        truncated = verdict.reason is Reason.TIMEOUT
+        if verdict.done and self.ablation.ucb and self.grasp is not None:
+            self.initiation.record(self.grasp.index, verdict, evaluation=not self.learn_initiation)
+        info = {"reason": verdict.reason.value, "detail": verdict.detail, "fraction": fraction,
+                "success": verdict.success, "joint_limit": verdict.reason is Reason.JOINT_LIMIT,
+                "interventions": self.loop.safety.counters.total}
+        return self._observe(), float(r), bool(terminated), bool(truncated), info
+
+    def close(self) -> None:
+        self.world.close()
+
+    # ---- observation -----------------------------------------------------------------------------
+    def _potential(self, held: bool | None = None) -> float:
+        held = self.held() if held is None else held
+        X_WT = self.world.proprioception().X_WT
+        return potential(self.reward_config, float(np.linalg.norm(self.handle_position() - X_WT.translation)), held)
+
+    def _observe(self) -> np.ndarray:
+        obs = self.world.observe()
+        pr = obs.proprio
+        q_part, dq_part = obs.parts[self.part.name]
+        travel = abs(self.part.open - self.part.closed)
+        sign = math.copysign(1.0, self.part.open - self.part.closed)
+        vec = np.concatenate([
+            pr.q, np.clip(pr.dq, -10.0, 10.0) / 10.0, pr.X_WT.translation, pr.X_WT.rotation[:, :2].T.ravel(),
+            [pr.gripper_width], obs.tactile.taxels.ravel()[:6] / 40.0,
+            [opening(self.part, q_part) / travel, sign * dq_part / travel],
+            self.handle_position() - pr.X_WT.translation,
+        ])
+        return vec.astype(np.float32)
+
+
+def register_envs() -> list[str]:
+    """Register every task × ablation under ``cip_tamp/<task>-<ablation>-v0``; returns the ids."""
+    ids = []
+    for t in TASKS:
+        for a in ABLATIONS:
+            eid = env_id(t, a)
+            if eid not in gym.registry:
+                gym.register(eid, entry_point=CipEnv, kwargs={"task_name": t, "ablation_name": a})
+            ids.append(eid)
+    return ids

@@ -1,0 +1,102 @@
+"""Start grasps: a fixed candidate list on a part's handle, and the first one the head can reach.
+
+Why a small analytic list in the handle frame: a bar grasped across admits the hand's two wrist rolls
+and a few approach tilts about the bar; as :class:`~cip_tamp.cip.grasps.ObjectGrasp` s in the handle
+frame they are the same arms in every randomised scene, so the initiation set
+(:class:`~cip_tamp.cip.initiation.GraspInitiationSet`: UCB while training, its classifier after) learns
+which of them let the arm follow the part without a joint limit or a slip; the "head" ablations take
+one uniformly. Reachability is checked here, lazily, with what the head needs besides IK: grasp and
+pre-grasp collision-free and the motion profile's joint-limit margin inside the limits.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+from dataclasses import replace
+from typing import NamedTuple
+
+import numpy as np
+import pinocchio as pin
+
+from cip_tamp.cip.grasps import ObjectGrasp
+from cip_tamp.errors import CipTampError
+from cip_tamp.learning.head import pregrasp
+from cip_tamp.motion import PlannerProfile, PlanningScene, handle_grasp
+from cip_tamp.motion.ompl_planner import within_margin
+from cip_tamp.robot import IKConfig, NoIKSolution, solve_ik
+from cip_tamp.scene import Cylinder, Link
+
+ROLLS = (0.0, math.pi)
+TILTS = (-0.4, 0.0, 0.4)  # rad about the bar; larger tilts put a fingertip into the door
+# Few restarts, short descents: IK dominates a reset; converging descents need well under 100 iterations.
+GRASP_IK = IKConfig(max_iterations=100, restarts=8, solutions=4)
+
+
+class GraspCandidate(NamedTuple):
+    index: int  # into the fixed candidate list (roll-major): the initiation set's arm
+    roll: float
+    tilt: float
+    X_WG: pin.SE3
+    q: np.ndarray  # arm configuration at the grasp
+    q_pregrasp: np.ndarray  # on the same IK branch, backed off along the approach axis
+
+
+class NoReachableGrasp(CipTampError):
+    """No candidate grasp on the handle has a collision-free IK solution."""
+
+
+def candidate_params() -> list[tuple[float, float]]:
+    return [(r, t) for r in ROLLS for t in TILTS]
+
+
+def object_grasps(handle: Link) -> list[ObjectGrasp]:
+    """The candidates as grasps ``X_OG`` in the handle-link frame (the initiation set's arms); the width
+    is the bar's thickness (its grip shape comes first, see :func:`cip_tamp.scene.handles.handle_link`)."""
+    g = handle.shapes[0].geometry
+    width = 2.0 * g.radius if isinstance(g, Cylinder) else float(g.size[0])
+    return [ObjectGrasp(handle_grasp(pin.SE3.Identity(), roll=r, tilt=t), width) for r, t in candidate_params()]
+
+
+def _usable(scene: PlanningScene, q: np.ndarray, margin: float, allowed: frozenset[str]) -> bool:
+    return within_margin(scene, q, margin) and not scene.colliding_pairs(q, allowed)
+
+
+def reach(scene: PlanningScene, profile: PlannerProfile, X_WH: pin.SE3, allowed: frozenset[str], ranked: bool,
+          seed: int, i: int) -> GraspCandidate | None:
+    """Candidate ``i`` if the head can reach it: an IK solution (the best-ranked one for MV, else the first
+    found) and its pre-grasp collision-free and the motion profile's joint-limit margin inside the
+    limits (the planner refuses goals nearer); else None."""
+    margin = profile.joint_limit_margin
+    roll, tilt = candidate_params()[i]
+    X_WG = handle_grasp(X_WH, roll=roll, tilt=tilt)
+    try:
+        sols = solve_ik(scene.robot, X_WG, config=replace(GRASP_IK, seed=seed), rank=ranked)
+    except NoIKSolution:
+        return None
+    for sol in sols:
+        if not _usable(scene, sol.q, margin, allowed):
+            continue
+        try:
+            q_pre = pregrasp(scene, profile, X_WG, sol.q)
+        except NoIKSolution:
+            continue
+        if _usable(scene, q_pre, margin, frozenset()):
+            return GraspCandidate(i, roll, tilt, X_WG, sol.q, q_pre)
+    return None
+
+
+def choose_reachable(choose: Callable[[list[int]], int], reachable: Callable[[int], GraspCandidate | None],
+                     arms: int) -> GraspCandidate:
+    """Ask ``choose`` (UCB, greedy or uniform) among the arms not yet found unreachable until one is.
+
+    Why lazily: IK dominates a reset and the first choice is usually reachable; the result is the
+    choice ``choose`` would make among the reachable arms alone."""
+    available = list(range(arms))
+    while available:
+        i = choose(available)
+        found = reachable(i)
+        if found is not None:
+            return found
+        available.remove(i)
+    raise NoReachableGrasp(f"no reachable grasp among {arms} candidates on the handle")

@@ -1,0 +1,40 @@
+"""Reward: progress of the object's joint, potential-based shaping, and a success bonus.
+
+r = w_p (f′ − f) + [γ Φ(s′) − Φ(s)] + b·1[β],  Φ(s) = −w_d ‖p_TCP − p_handle‖ + w_g·1[grasp held].
+
+Why potential-based (Ng et al. 1999): the shaping term guides an arm that starts at home (e2e) to the
+handle and keeps it holding on, without changing which policies are optimal; the progress term is the
+task itself, in fractions of the joint's travel so one weight fits doors (rad) and drawers (m).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from cip_tamp.schema import require
+
+
+@dataclass(frozen=True)
+class RewardConfig:
+    gamma: float = 0.99  # must be the learner's discount for the shaping to be policy-invariant
+    progress: float = 10.0  # per unit fraction of travel
+    reach: float = 1.0  # per metre TCP-to-handle
+    grasp: float = 0.5  # potential of holding the handle
+    success_bonus: float = 10.0
+
+    def __post_init__(self) -> None:
+        require(0.0 < self.gamma <= 1.0, "gamma", "expected a discount in (0, 1]")
+        for name in ("progress", "reach", "grasp", "success_bonus"):
+            require(getattr(self, name) >= 0.0, name, "expected a non-negative weight")
+
+
+def potential(config: RewardConfig, handle_distance: float, held: bool) -> float:
+    """Φ(s): near the handle and holding it is good."""
+    return -config.reach * handle_distance + config.grasp * float(held)
+
+
+def reward(config: RewardConfig, fraction: float, next_fraction: float, phi: float, next_phi: float,
+           success: bool) -> float:
+    """One step's reward from the fractions of travel and potentials before and after it."""
+    shaping = config.gamma * next_phi - phi
+    return config.progress * (next_fraction - fraction) + shaping + config.success_bonus * float(success)

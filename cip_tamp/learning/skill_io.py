@@ -1,0 +1,68 @@
+"""A trained policy as a library skill (``skill.yaml`` + ``policy.safetensors`` + ``initiation.json``),
+and back: the actor network bound to a loaded :class:`~cip_tamp.cip.Skill`.
+
+Why the env description goes into ``components``: the executor must build exactly the observation the
+policy was trained on and judge β with the same threshold; both are read from the skill, not from code.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from pathlib import Path
+
+import numpy as np
+import torch
+
+from cip_tamp.cip import Skill, SkillSpec, save_skill, spec_from_dict
+from cip_tamp.errors import CipTampError
+from cip_tamp.learning.envs import ACTION_NAMES, OBSERVATION_NAMES
+from cip_tamp.learning.tasks import Task
+from cip_tamp.learning.td3 import Actor
+
+
+def skill_spec(task: Task, ablation: str, hidden: tuple[int, ...], training: dict) -> SkillSpec:
+    return spec_from_dict({
+        "name": task.skill, "version": 1, "object_type": task.object_type,
+        "description": f"{task.skill} learned with TD3 ({ablation}) on the '{task.domain}' domain",
+        "pddl": {"parameters": {"o": task.object_type}, "precondition": list(task.precondition),
+                 "add": ["(open ?o)"], "delete": ["(closed ?o)"]},
+        "success": {"object": "o", "joint": {"at_least": task.success_fraction}},
+        "observation": {"dim": len(OBSERVATION_NAMES), "names": list(OBSERVATION_NAMES)},
+        "action": {"dim": len(ACTION_NAMES), "names": list(ACTION_NAMES)},
+        "components": {
+            "policy": {"kind": "mlp", "hidden": list(hidden), "activation": "relu", "output": "tanh"},
+            "environment": {"task": task.name, "domain": task.domain, "part": task.part, "control_hz": 20,
+                            "horizon": task.horizon, "ablation": ablation},
+            "initiation": {"kind": "grasp_initiation_set", "candidates": "handle frame, roll x tilt"},
+            "training": training,
+        },
+    })
+
+
+def save_trained_skill(folder: Path, task: Task, ablation: str, actor: Actor, hidden: tuple[int, ...],
+                       initiation: dict, training: dict) -> SkillSpec:
+    """Write the skill atomically (replacing an older one in ``folder``); ``initiation`` is
+    :meth:`GraspInitiationSet.to_dict`, what the executor rebuilds the skill's I from."""
+    return save_skill(folder, skill_spec(task, ablation, hidden, training), actor.state_dict(), initiation,
+                      overwrite=True)
+
+
+class MlpPolicy:
+    """π of a loaded skill: observation (``spec.observation`` order) → action, deterministic."""
+
+    def __init__(self, actor: Actor) -> None:
+        self.actor = actor.eval()
+
+    def __call__(self, observation: np.ndarray) -> np.ndarray:
+        with torch.no_grad():
+            return self.actor(torch.as_tensor(observation, dtype=torch.float32)[None])[0].numpy()
+
+
+def bind_policy(skill: Skill) -> Skill:
+    """The skill with its MLP built from ``components.policy`` and loaded with the saved weights."""
+    cfg = skill.spec.components.get("policy", {})
+    if cfg.get("kind") != "mlp" or skill.weights is None:
+        raise CipTampError(f"skill '{skill.spec.name}' has no MLP policy weights to bind")
+    actor = Actor(skill.spec.observation.dim, skill.spec.action.dim, tuple(cfg["hidden"]))
+    actor.load_state_dict(skill.weights)
+    return dataclasses.replace(skill, policy=MlpPolicy(actor))

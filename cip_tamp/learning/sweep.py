@@ -1,0 +1,126 @@
+"""Sweeps over tasks × ablations × seeds on Ray (local by default, ``address`` for a cluster).
+
+Why resumable by folder: every run lives in ``<out>/<task>-<ablation>-<seed>``; a finished run (its
+``metrics.csv`` reached the episode budget) is skipped, a started one resumes from its checkpoint, so
+re-running the same command after an interruption only does what is left. Results are aggregated into
+``summary.csv`` (mean ± standard error over seeds) and the Fig.-3 plot.
+"""
+
+from __future__ import annotations
+
+import csv
+import io
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+from tqdm import tqdm
+
+from cip_tamp.atomic import write_bytes
+from cip_tamp.learning.checkpoint import CHECKPOINT
+from cip_tamp.learning.plot import load_curves, plot_curves
+from cip_tamp.learning.tasks import ABLATIONS, ablation, task
+from cip_tamp.learning.trainer import METRICS, TrainArgs, train
+from cip_tamp.schema import require
+
+
+@dataclass(frozen=True)
+class SweepArgs:
+    """One sweep (the fields are the ``cip-tamp sweep`` options)."""
+
+    tasks: tuple[str, ...] = ("door", "drawer", "slide", "lever")  # task names
+    ablations: tuple[str, ...] = tuple(ABLATIONS)  # ablation names
+    seeds: int = 3  # seeds 0..n-1 per task × ablation
+    episodes: int = 50  # training episodes per run
+    eval_every: int = 10
+    out: str = "runs/sweep"  # one folder per run, plus summary.csv and curves.png
+    address: str = ""  # Ray cluster address ('auto', 'ray://host:10001'); empty: a local Ray
+    parallel: int = 1  # runs at once on a local Ray (this machine: 1, its 2 cores are shared)
+
+    def __post_init__(self) -> None:
+        for t in self.tasks:
+            task(t)
+        for a in self.ablations:
+            ablation(a)
+        require(self.seeds >= 1 and self.episodes >= 1 and self.parallel >= 1, "seeds", "expected at least 1")
+
+
+def run_folder(args: SweepArgs, task_name: str, ablation_name: str, seed: int) -> Path:
+    return Path(args.out) / f"{task_name}-{ablation_name}-{seed}"
+
+
+def finished(folder: Path, episodes: int) -> bool:
+    if not (folder / METRICS).exists():
+        return False
+    with open(folder / METRICS) as f:
+        rows = list(csv.DictReader(f))
+    return bool(rows) and int(rows[-1]["episode"]) >= episodes
+
+
+def plan(args: SweepArgs) -> list[TrainArgs]:
+    """The runs still to do, resuming the started ones; the finished ones are left out."""
+    todo = []
+    for t in args.tasks:
+        for a in args.ablations:
+            for seed in range(args.seeds):
+                folder = run_folder(args, t, a, seed)
+                if not finished(folder, args.episodes):
+                    todo.append(TrainArgs(task=t, ablation=a, episodes=args.episodes, seed=seed, out=str(folder),
+                                          eval_every=args.eval_every, resume=(folder / CHECKPOINT).exists(),
+                                          progress=False))
+    return todo
+
+
+def _train_remote(args: TrainArgs) -> str:
+    train(args)
+    return args.out
+
+
+def run_sweep(args: SweepArgs) -> Path:
+    """Run what is left on Ray, then write ``summary.csv`` and ``curves.png``; returns the summary path."""
+    import ray  # imported here: only the sweep needs Ray, and importing it takes seconds
+
+    todo = plan(args)
+    if todo:
+        if args.address:
+            ray.init(address=args.address, log_to_driver=False)
+        else:
+            ray.init(num_cpus=args.parallel, include_dashboard=False, log_to_driver=False)
+        try:
+            remote = ray.remote(num_cpus=1)(_train_remote)
+            pending = [remote.remote(a) for a in todo]
+            with tqdm(total=len(todo), desc="sweep", unit="run") as bar:
+                while pending:
+                    done, pending = ray.wait(pending, num_returns=1)
+                    bar.set_postfix(last=Path(ray.get(done[0])).name)
+                    bar.update(1)
+        finally:
+            ray.shutdown()
+    return aggregate(args)
+
+
+def aggregate(args: SweepArgs) -> Path:
+    curves = load_curves([Path(args.out)])
+    rows = []
+    for (t, a), seeds in sorted(curves.items()):
+        last = [s[max(s)] for s in seeds]
+
+        def stat(column: str, rows_: list[dict] = last) -> str:
+            v = np.array([r[column] for r in rows_])
+            se = v.std(ddof=1) / np.sqrt(len(v)) if len(v) > 1 else 0.0
+            return f"{v.mean():.3f} ± {se:.3f}"
+
+        rows.append({"task": t, "ablation": a, "seeds": len(seeds), "episodes": int(max(seeds[0])),
+                     "eval_success": stat("success_rate"), "joint_limit_rate": stat("joint_limit_rate"),
+                     "interventions": stat("interventions"), "wall_time_s": stat("wall_time")})
+    buf = io.StringIO()
+    writer = csv.DictWriter(buf, fieldnames=list(rows[0]))
+    writer.writeheader()
+    writer.writerows(rows)
+    out = Path(args.out) / "summary.csv"
+    write_bytes(out, buf.getvalue().encode())
+    plot_curves(curves, Path(args.out) / "curves.png")
+    return out
+
+
+__all__ = ["SweepArgs", "aggregate", "finished", "plan", "run_folder", "run_sweep"]

@@ -1,0 +1,284 @@
+"""The training loop: demonstrations, TD3 updates, evaluation, metrics, checkpoints, exact resume.
+
+Why the env is rebuilt after every checkpoint: a PyBullet client carries hidden state (contact caches,
+body ids) across episodes, so a resumed run would start from a different simulator than the run it
+continues. Rebuilding at each checkpoint boundary makes both start every stretch from a fresh client,
+and with every random stream (the trainer's numpy generator, torch's RNG, per-episode env seeds) in the
+checkpoint, ``--resume`` continues a killed run to the same numbers. Evaluation runs 10 deterministic
+episodes on fixed scene seeds, starting by executing the head, and consumes no training randomness.
+"""
+
+from __future__ import annotations
+
+import csv
+import dataclasses
+import io
+import json
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+import torch
+from tqdm import tqdm
+
+from cip_tamp.atomic import write_bytes
+from cip_tamp.cip.initiation import GraspInitiationSet
+from cip_tamp.learning.checkpoint import load_checkpoint, save_checkpoint
+from cip_tamp.learning.envs import ACTION_NAMES, OBSERVATION_NAMES, CipEnv
+from cip_tamp.learning.experts import ArticulationExpert
+from cip_tamp.learning.head import StartMode
+from cip_tamp.learning.replay import ReplayBuffer
+from cip_tamp.learning.rewards import RewardConfig
+from cip_tamp.learning.skill_io import save_trained_skill
+from cip_tamp.learning.tasks import ablation, task
+from cip_tamp.learning.td3 import TD3, TD3Config
+from cip_tamp.schema import require, to_dict
+
+METRICS = "metrics.csv"
+RUN_JSON = "run.json"  # the TrainArgs, so plots and sweeps know what a folder holds
+EPISODES = "episodes.csv"
+EVAL_SEED = 1_000_000_000  # eval scenes: EVAL_SEED + i, the same for every run and evaluation
+
+
+@dataclass(frozen=True)
+class TrainArgs:
+    """One training run (the fields are the ``cip-tamp train`` options)."""
+
+    task: str = "door"  # door, drawer, slide, lever, open_door, open_drawer
+    ablation: str = "cip_bc"  # e2e, head, safety, mv, cip, cip_bc, e2e_bc
+    episodes: int = 50  # training episodes (demonstrations not counted)
+    seed: int = 0
+    out: str = "runs/door-cip_bc-0"  # run folder: metrics.csv, episodes.csv, checkpoint.pt, skill/
+    resume: bool = False  # continue the run in ``out`` from its checkpoint
+    eval_every: int = 10  # episodes between evaluations
+    eval_episodes: int = 10
+    eval_start: StartMode = "head"  # evaluation reaches the grasp by executing the head
+    train_start: StartMode = "teleport"  # training teleports to the same grasp (faster)
+    checkpoint_every: int = 5  # episodes between checkpoints (and env rebuilds)
+    learning_starts: int = 1000  # env steps of uniform random actions before learning (0 with demos)
+    pretrain_updates: int = 1000  # critic + plain-BC updates on the demonstrations before the first episode
+    bc_warmup_steps: int = 500  # env steps with plain BC (no RL term, no Q-filter) while the critic learns
+    demo_noise: float = 0.1  # σ of the noise executed on top of the expert's action (the clean one is cloned)
+    exploration_noise: float = 0.1
+    batch_size: int = 256
+    demo_batch_size: int = 64
+    buffer_size: int = 200_000
+    updates_per_step: int = 1
+    threads: int = 1  # torch threads: 1 lets two runs share this machine's 2 cores
+    progress: bool = True
+    td3: TD3Config = field(default_factory=TD3Config)
+
+    def __post_init__(self) -> None:
+        task(self.task), ablation(self.ablation)
+        for name in ("episodes", "eval_every", "eval_episodes", "checkpoint_every", "batch_size", "threads"):
+            require(getattr(self, name) >= 1, name, "expected at least 1")
+        require(self.eval_every % self.checkpoint_every == 0, "eval_every",
+                f"expected a multiple of checkpoint_every ({self.checkpoint_every})")
+
+
+@dataclass
+class RunState:
+    """What a checkpoint restores besides networks and buffers."""
+
+    episode: int = 0
+    env_steps: int = 0
+    wall_time: float = 0.0
+    demos: int = 0
+    initiation: dict = field(default_factory=dict)  # GraspInitiationSet.to_dict(); empty before the first env
+    episodes: list[dict] = field(default_factory=list)
+    metrics: list[dict] = field(default_factory=list)
+    rng: dict = field(default_factory=dict)
+
+
+def episode_seed(seed: int, episode: int) -> int:
+    """Episode ``e`` of run ``seed`` (demonstration tries use negative ``e``); non-negative for Gymnasium."""
+    return seed * 1_000_003 + 1000 + episode
+
+
+def _write_csv(path: Path, rows: list[dict]) -> None:
+    if not rows:
+        return
+    buf = io.StringIO()
+    writer = csv.DictWriter(buf, fieldnames=list(rows[0]))
+    writer.writeheader()
+    writer.writerows(rows)
+    write_bytes(path, buf.getvalue().encode())
+
+
+def run_episode(env: CipEnv, act, seed: int, options: dict | None = None, on_step=None) -> dict:
+    """One episode with ``act(obs) -> action``; ``on_step(obs, a, r, next_obs, terminated)`` sees each step."""
+    obs, info = env.reset(seed=seed, options=options)
+    ret, steps = 0.0, 0
+    while True:
+        a = act(obs)
+        next_obs, r, terminated, truncated, step_info = env.step(a)
+        if on_step is not None:
+            on_step(obs, a, r, next_obs, terminated)
+        ret, steps, obs = ret + r, steps + 1, next_obs
+        if terminated or truncated:
+            return {"steps": steps, "return": round(ret, 4), "reason": step_info["reason"],
+                    "success": int(step_info["success"]), "fraction": round(step_info["fraction"], 4),
+                    "joint_limit": int(step_info["joint_limit"]), "interventions": step_info["interventions"],
+                    "grasp": -1 if info["grasp"] is None else info["grasp"]}
+
+
+def evaluate(agent: TD3, args: TrainArgs, initiation: dict) -> list[dict]:
+    """``eval_episodes`` deterministic episodes on fixed scenes; the initiation set is read, not updated."""
+    env = CipEnv(args.task, args.ablation, start_mode=args.eval_start, learn_initiation=False,
+                 reward_config=RewardConfig(gamma=args.td3.gamma))
+    env.initiation = GraspInitiationSet.from_dict(initiation)
+    try:
+        return [run_episode(env, agent.act, EVAL_SEED + i) for i in range(args.eval_episodes)]
+    finally:
+        env.close()
+
+
+class Trainer:
+    def __init__(self, args: TrainArgs) -> None:
+        self.args, self.out = args, Path(args.out)
+        self.task, self.ablation = task(args.task), ablation(args.ablation)
+        torch.set_num_threads(args.threads)
+        torch.manual_seed(args.seed)
+        obs_dim, act_dim = len(OBSERVATION_NAMES), len(ACTION_NAMES)
+        self.agent = TD3(obs_dim, act_dim, args.td3)
+        self.buffer = ReplayBuffer(obs_dim, act_dim, args.buffer_size)
+        self.demo = ReplayBuffer(obs_dim, act_dim, max(1, 10 * self.task.horizon * self.ablation.demos))
+        self.rng = np.random.default_rng(args.seed)
+        self.state = RunState()
+        self.env: CipEnv | None = None
+        if args.resume:
+            self._restore()
+
+    # ---- checkpoints -----------------------------------------------------------------------------
+    def _checkpoint(self) -> None:
+        self.state.rng = self.rng.bit_generator.state
+        buffers = {"replay": self.buffer.state(), "demo": self.demo.state()}
+        save_checkpoint(self.out, self.agent.state_dict(), buffers, dataclasses.asdict(self.state),
+                        torch.get_rng_state())
+        _write_csv(self.out / EPISODES, self.state.episodes)
+        _write_csv(self.out / METRICS, self.state.metrics)
+
+    def _restore(self) -> None:
+        agent, buffers, meta, torch_rng = load_checkpoint(self.out)
+        self.agent.load_state_dict(agent)
+        self.buffer.load_state(buffers["replay"])
+        self.demo.load_state(buffers["demo"])
+        self.state = RunState(**meta)
+        self.rng.bit_generator.state = self.state.rng
+        torch.set_rng_state(torch_rng)
+
+    def _fresh_env(self) -> CipEnv:
+        if self.env is not None:
+            self.state.initiation = self.env.initiation.to_dict()
+            self.env.close()
+        self.env = CipEnv(self.args.task, self.args.ablation, start_mode=self.args.train_start,
+                          reward_config=RewardConfig(gamma=self.args.td3.gamma))
+        if self.state.initiation:
+            self.env.initiation = GraspInitiationSet.from_dict(self.state.initiation)
+        return self.env
+
+    # ---- the loop --------------------------------------------------------------------------------
+    def _collect_demos(self) -> None:
+        """Up to ``demos`` successful expert episodes (at most 3× as many tries): the executed (noisy)
+        actions into the replay buffer, the expert's own into the demonstration buffer -- the noise shows
+        the clone states off the expert's path and how the expert recovers from them (DART)."""
+        env = self._fresh_env()
+        expert = ArticulationExpert(env)
+        tries = 0
+        while self.state.demos < self.ablation.demos and tries < 3 * self.ablation.demos:
+            steps: list[tuple] = []
+            obs, _ = env.reset(seed=episode_seed(self.args.seed, -1 - tries))
+            expert.reset()
+            tries += 1
+            while True:
+                a = expert(obs)
+                executed = np.clip(a + self.rng.normal(0.0, self.args.demo_noise, a.shape), -1.0, 1.0)
+                next_obs, r, terminated, truncated, info = env.step(executed)
+                steps.append((obs, a, executed, r, next_obs, terminated))
+                obs = next_obs
+                if terminated or truncated:
+                    break
+            if info["success"]:
+                self.state.demos += 1
+                for o, a, executed, r, o2, term in steps:
+                    self.buffer.add(o, executed, r, o2, term)
+                    self.demo.add(o, a, r, o2, term)
+        self.state.initiation = env.initiation.to_dict()
+        for _ in range(self.args.pretrain_updates if len(self.demo) else 0):
+            self.agent.update(self.demo.sample(self.rng, self.args.batch_size),
+                              self.demo.sample(self.rng, self.args.demo_batch_size), bc_only=True)
+
+    def _act(self, obs: np.ndarray) -> np.ndarray:
+        if self.state.env_steps < self._learning_starts():
+            return self.rng.uniform(-1.0, 1.0, len(ACTION_NAMES)).astype(np.float32)
+        a = self.agent.act(obs) + self.rng.normal(0.0, self.args.exploration_noise, len(ACTION_NAMES))
+        return np.clip(a, -1.0, 1.0).astype(np.float32)
+
+    def _learning_starts(self) -> int:
+        return 0 if len(self.demo) else self.args.learning_starts
+
+    def _on_step(self, obs, a, r, next_obs, terminated) -> None:
+        self.buffer.add(obs, a, r, next_obs, terminated)
+        self.state.env_steps += 1
+        if self.state.env_steps < self._learning_starts():
+            return
+        demo = self.demo.sample(self.rng, self.args.demo_batch_size) if len(self.demo) else None
+        warmup = demo is not None and self.state.env_steps < self.args.bc_warmup_steps
+        for _ in range(self.args.updates_per_step):
+            self.agent.update(self.buffer.sample(self.rng, self.args.batch_size), demo, bc_only=warmup)
+
+    def _eval_row(self, t0: float) -> dict:
+        results = evaluate(self.agent, self.args, self.env.initiation.to_dict())
+        done = self.state.episodes
+        recent = done[-self.args.eval_every:]
+        return {"episode": self.state.episode, "env_steps": self.state.env_steps,
+                "success_rate": float(np.mean([r["success"] for r in results])),
+                "eval_joint_limit_rate": float(np.mean([r["joint_limit"] for r in results])),
+                "train_success_rate": float(np.mean([r["success"] for r in recent])),
+                "joint_limit_rate": float(np.mean([r["joint_limit"] for r in done])),
+                "interventions": float(np.mean([r["interventions"] for r in recent])),
+                "wall_time": round(self.state.wall_time + time.perf_counter() - t0, 2)}
+
+    def train(self) -> RunState:
+        args = self.args
+        self.out.mkdir(parents=True, exist_ok=True)
+        write_bytes(self.out / RUN_JSON, json.dumps(to_dict(args), indent=1).encode())
+        t0 = time.perf_counter()
+        if self.state.episode == 0 and self.state.demos < self.ablation.demos and not self.state.episodes:
+            self._collect_demos()
+        self._fresh_env()
+        bar = tqdm(total=args.episodes, initial=self.state.episode, disable=not args.progress,
+                   desc=f"{args.task}-{args.ablation}-{args.seed}", unit="ep")
+        while self.state.episode < args.episodes:
+            row = run_episode(self.env, self._act, episode_seed(args.seed, self.state.episode), on_step=self._on_step)
+            self.state.episode += 1
+            self.state.episodes.append({"episode": self.state.episode, **row})
+            bar.update(1)
+            if self.state.episode % args.checkpoint_every == 0 or self.state.episode == args.episodes:
+                if self.state.episode % args.eval_every == 0 or self.state.episode == args.episodes:
+                    self.state.metrics.append(self._eval_row(t0))
+                    bar.set_postfix(eval=self.state.metrics[-1]["success_rate"])
+                self._fresh_env()
+                self.state.wall_time += time.perf_counter() - t0
+                t0 = time.perf_counter()
+                self._checkpoint()
+        bar.close()
+        self.save_skill()
+        self.env.close()
+        return self.state
+
+    def save_skill(self, folder: Path | None = None) -> Path:
+        """The current actor and UCB statistics as a skill (default ``<out>/skill``)."""
+        folder = folder or self.out / "skill"
+        last = self.state.metrics[-1] if self.state.metrics else {}
+        training = {"ablation": self.args.ablation, "episodes": self.state.episode, "seed": self.args.seed,
+                    "env_steps": self.state.env_steps, "demonstrations": self.state.demos,
+                    "eval_success_rate": last.get("success_rate"), "wall_time_s": last.get("wall_time")}
+        save_trained_skill(folder, self.task, self.args.ablation, self.agent.actor, self.args.td3.hidden,
+                           self.state.initiation, training)
+        return folder
+
+
+def train(args: TrainArgs) -> RunState:
+    return Trainer(args).train()

@@ -1,0 +1,91 @@
+"""The Gymnasium environment family: registration, Gymnasium's env checker, head vs teleport starts,
+the scripted expert, and SB3's TD3 training one of our envs (ecosystem compatibility)."""
+
+from __future__ import annotations
+
+import gymnasium as gym
+import numpy as np
+import pytest
+import torch
+from gymnasium.utils.env_checker import check_env
+
+from cip_tamp.errors import UnknownNameError
+from cip_tamp.learning import ABLATIONS, TASKS, CipEnv, env_id, register_envs
+from cip_tamp.learning.experts import ArticulationExpert
+
+torch.set_num_threads(1)
+IDS = register_envs()
+
+
+def test_every_task_and_ablation_is_registered_with_a_versioned_id():
+    assert len(IDS) == len(TASKS) * len(ABLATIONS)
+    assert env_id("open_door", "cip_bc") == "cip_tamp/open_door-cip_bc-v0" and "cip_tamp/open_door-cip_bc-v0" in IDS
+
+
+def test_unknown_names_suggest_the_close_one():
+    with pytest.raises(UnknownNameError, match="Did you mean 'drawer'"):
+        CipEnv("drawr", "cip")
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("eid", IDS)
+def test_gymnasium_env_checker_passes(eid):
+    env = gym.make(eid)
+    try:
+        check_env(env.unwrapped, skip_render_check=True)
+        obs, _ = env.reset(seed=3)
+        assert env.observation_space.contains(obs) or np.all(np.isfinite(obs))
+    finally:
+        env.close()
+
+
+@pytest.fixture(scope="module")
+def door_env():
+    env = CipEnv("door", "cip")
+    yield env
+    env.close()
+
+
+def test_head_and_teleport_reach_the_same_start_state(door_env):
+    head = CipEnv("door", "cip", start_mode="head")
+    try:
+        for seed in (0, 1):
+            obs_t, info_t = door_env.reset(options={"scene_seed": 100 + seed})
+            tcp_t, held_t = door_env.world.proprioception().X_WT.translation, door_env.held()
+            obs_h, info_h = head.reset(options={"scene_seed": 100 + seed})
+            tcp_h, held_h = head.world.proprioception().X_WT.translation, head.held()
+            assert info_t["grasp"] == info_h["grasp"]
+            assert held_t and held_h
+            assert np.linalg.norm(tcp_t - tcp_h) < 0.005  # m
+            assert abs(obs_t[-4] - obs_h[-4]) < 1e-3  # the part has not moved in either
+    finally:
+        head.close()
+
+
+def test_the_expert_opens_the_door_from_most_grasps(door_env):
+    """A demonstrator, not a policy: some grasps defeat it (the hand slips), so most scenes must do."""
+    expert, outcomes = ArticulationExpert(door_env), []
+    for seed in range(3):
+        door_env.reset(options={"scene_seed": seed})
+        expert.reset()
+        for _ in range(door_env.task.horizon):
+            _, _, terminated, truncated, info = door_env.step(expert())
+            if terminated or truncated:
+                break
+        outcomes.append(info["success"] and info["fraction"] >= door_env.task.success_fraction)
+    assert sum(outcomes) >= 2, outcomes
+
+
+def test_stable_baselines3_td3_trains_one_of_our_envs(tmp_path):
+    from stable_baselines3 import TD3 as SB3TD3
+
+    env = gym.make("cip_tamp/slide-cip-v0")
+    try:
+        model = SB3TD3("MlpPolicy", env, learning_starts=20, train_freq=1, batch_size=16, seed=0, verbose=0,
+                       policy_kwargs={"net_arch": [32, 32]})
+        model.learn(total_timesteps=40)
+        model.save(tmp_path / "sb3_td3")
+        action, _ = model.predict(env.reset(seed=0)[0], deterministic=True)
+        assert env.action_space.contains(action)
+    finally:
+        env.close()

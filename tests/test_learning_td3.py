@@ -1,0 +1,108 @@
+"""TD3 (+ BC, Q-filter), the replay buffer and the UCB over grasps, without the simulator."""
+
+from __future__ import annotations
+
+import itertools
+
+import numpy as np
+import pytest
+import torch
+
+from cip_tamp.learning.grasps import NoReachableGrasp, candidate_params, choose_reachable, object_grasps
+from cip_tamp.learning.replay import Batch, ReplayBuffer
+from cip_tamp.learning.rewards import RewardConfig, potential, reward
+from cip_tamp.learning.td3 import TD3, TD3Config, bc_loss, q_filter
+from cip_tamp.scene import Box, Link, Shape, pose
+
+torch.set_num_threads(1)  # two threads on a busy 2-core machine are ~70x slower per update
+
+
+def test_q_filter_keeps_bc_only_where_the_demo_action_is_better():
+    q_demo = torch.tensor([[1.0], [0.0], [2.0], [-1.0]])
+    q_policy = torch.tensor([[0.5], [0.5], [2.0], [-2.0]])
+    mask = q_filter(q_demo, q_policy)
+    assert mask.view(-1).tolist() == [1.0, 0.0, 0.0, 1.0]  # ties do not clone
+    pi, a = torch.zeros(4, 2), torch.ones(4, 2)
+    assert float(bc_loss(pi, a, mask)) == pytest.approx(2.0 * 2 / 4)
+
+
+def test_q_filter_drops_bc_gradient_where_the_policy_is_better():
+    torch.manual_seed(0)
+    agent = TD3(2, 1, TD3Config(hidden=(16,), policy_delay=1, bc_weight=1.0))
+    for p in agent.critic.q1.parameters():  # a critic that prefers a = +1 everywhere
+        torch.nn.init.zeros_(p)
+    with torch.no_grad():
+        agent.critic.q1[-1].weight[0, 2] = 1.0  # Q1 = a (obs dim 2, action dim 1)
+    obs = np.zeros((8, 2), np.float32)
+    demo = Batch(obs, -np.ones((8, 1), np.float32), np.zeros((8, 1), np.float32), obs, np.zeros((8, 1), np.float32))
+    stats = agent._actor_step(torch.as_tensor(obs), demo)
+    assert stats["q_filter_kept"] == 0.0  # the demo's a = -1 is worse than whatever π(s) > -1 gives
+
+
+def test_replay_buffer_wraps_and_restores():
+    buf = ReplayBuffer(2, 1, capacity=3)
+    for i in range(5):
+        buf.add(np.full(2, i), np.full(1, i), float(i), np.full(2, i + 1), i == 4)
+    assert len(buf) == 3 and sorted(buf.reward.ravel().tolist()) == [2.0, 3.0, 4.0]
+    other = ReplayBuffer(2, 1, capacity=3)
+    other.load_state(buf.state())
+    rng_a, rng_b = np.random.default_rng(1), np.random.default_rng(1)
+    assert all(np.array_equal(x, y) for x, y in zip(buf.sample(rng_a, 4), other.sample(rng_b, 4)))
+
+
+def test_td3_learns_a_tiny_control_problem():
+    """Drive x to 0: x' = x + 0.2 a, r = -x'^2, 20-step episodes; a random policy scores about -5."""
+    torch.manual_seed(0)
+    rng = np.random.default_rng(0)
+    agent = TD3(1, 1, TD3Config(hidden=(64, 64), actor_lr=1e-3, critic_lr=1e-3, gamma=0.9))
+    buf = ReplayBuffer(1, 1, 10_000)
+
+    def episode(explore: bool) -> float:
+        x, ret = rng.uniform(-1, 1, 1).astype(np.float32), 0.0
+        for t in range(20):
+            a = rng.uniform(-1, 1, 1) if explore and len(buf) < 200 else agent.act(x)
+            if explore:
+                a = np.clip(a + rng.normal(0, 0.1, 1), -1, 1)
+            nx = np.clip(x + 0.2 * a, -1.5, 1.5).astype(np.float32)
+            r = -float(nx[0] ** 2)
+            if explore:
+                buf.add(x, a, r, nx, False)
+                if len(buf) >= 200:
+                    agent.update(buf.sample(rng, 64))
+            x, ret = nx, ret + r
+        return ret
+
+    for _ in range(75):
+        episode(True)
+    scores = [episode(False) for _ in range(10)]
+    assert np.mean(scores) > -1.0, scores
+
+
+def test_potential_based_shaping_telescopes():
+    cfg = RewardConfig(gamma=1.0, progress=0.0, success_bonus=0.0)
+    phis = [potential(cfg, d, h) for d, h in ((0.3, False), (0.1, False), (0.0, True), (0.05, True))]
+    total = sum(reward(cfg, 0.0, 0.0, a, b, False) for a, b in itertools.pairwise(phis))
+    assert total == pytest.approx(phis[-1] - phis[0])  # with γ = 1, F sums to Φ(end) − Φ(start)
+
+
+def test_grasp_choice_skips_unreachable_arms_lazily():
+    asked: list[list[int]] = []
+
+    def choose(available: list[int]) -> int:
+        asked.append(list(available))
+        return available[-1]
+
+    found = choose_reachable(choose, lambda i: "grasp" if i == 2 else None, 4)
+    assert found == "grasp" and asked == [[0, 1, 2, 3], [0, 1, 2]]
+    with pytest.raises(NoReachableGrasp):
+        choose_reachable(choose, lambda i: None, 3)
+
+
+def test_candidate_grasps_are_distinct_in_the_handle_frame():
+    link = Link("h", (Shape(Box((0.02, 0.02, 0.1)), pose()),), 0.1)
+    grasps = object_grasps(link)
+    assert len(grasps) == len(candidate_params()) and all(g.width == 0.02 for g in grasps)
+    poses = {tuple(np.round(g.X_OG.homogeneous.ravel(), 6)) for g in grasps}
+    assert len(poses) == len(grasps)
+    # the classifier's features fold the two wrist rolls together (the closing axis is sign-normalised)
+    assert len({tuple(np.round(g.features(), 6)) for g in grasps}) == len(grasps) // 2

@@ -1,0 +1,86 @@
+"""The trainer: a smoke run writes metrics and a loadable skill; a killed run resumes to the same numbers."""
+
+from __future__ import annotations
+
+import csv
+import dataclasses
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+import torch
+
+from cip_tamp.cip import load_skill
+from cip_tamp.learning import OBSERVATION_NAMES, TD3Config, TrainArgs, Trainer, bind_policy, train
+from cip_tamp.learning.checkpoint import CHECKPOINT, CheckpointError
+
+torch.set_num_threads(1)
+
+
+def small(out: Path, **kw) -> TrainArgs:
+    base = {"task": "slide", "ablation": "safety", "episodes": 4, "out": str(out), "eval_every": 2,
+            "checkpoint_every": 2, "eval_episodes": 1, "eval_start": "teleport", "learning_starts": 15,
+            "batch_size": 16, "progress": False, "td3": TD3Config(hidden=(32, 32))}
+    return TrainArgs(**{**base, **kw})
+
+
+def rows(path: Path, drop: tuple[str, ...] = ("wall_time",)) -> list[dict]:
+    with open(path) as f:
+        return [{k: v for k, v in r.items() if k not in drop} for r in csv.DictReader(f)]
+
+
+def test_smoke_run_with_demonstrations_writes_metrics_and_a_skill(tmp_path):
+    out = tmp_path / "run"
+    state = train(small(out, ablation="cip_bc", episodes=2, pretrain_updates=20, bc_warmup_steps=10))
+    assert state.demos >= 1 and state.episode == 2
+    metrics = rows(out / "metrics.csv", drop=())
+    assert [int(r["episode"]) for r in metrics] == [2]
+    assert {"success_rate", "joint_limit_rate", "interventions", "wall_time", "env_steps"} <= set(metrics[0])
+    assert len(rows(out / "episodes.csv")) == 2
+    assert json.loads((out / "run.json").read_text())["ablation"] == "cip_bc"
+    skill = bind_policy(load_skill(out / "skill"))
+    assert skill.spec.name == "push_slide" and skill.initiation_data["outcomes"]
+    action = skill.policy(np.zeros(len(OBSERVATION_NAMES), np.float32))
+    assert action.shape == (13,) and np.all(np.abs(action) <= 1.0)
+
+
+def test_resume_without_a_checkpoint_is_a_one_line_error(tmp_path):
+    with pytest.raises(CheckpointError, match="no checkpoint"):
+        Trainer(small(tmp_path / "none", resume=True))
+
+
+@pytest.mark.slow
+def test_killed_run_resumes_to_the_same_numbers(tmp_path):
+    whole = tmp_path / "whole"
+    train(small(whole, episodes=4))
+    killed = tmp_path / "killed"
+    cmd = [sys.executable, "-m", "cip_tamp.cli.main", "train", "--task", "slide", "--ablation", "safety",
+           "--episodes", "4", "--out", str(killed), "--eval-every", "2", "--checkpoint-every", "2",
+           "--eval-episodes", "1", "--eval-start", "teleport", "--learning-starts", "15", "--batch-size", "16",
+           "--no-progress", "--td3-hidden", "32", "32"]
+    proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    deadline = time.time() + 120
+    while not (killed / CHECKPOINT).exists() and time.time() < deadline and proc.poll() is None:
+        time.sleep(0.05)
+    os.kill(proc.pid, signal.SIGKILL)
+    proc.wait()
+    done = len(rows(killed / "episodes.csv"))
+    assert done < 4, "the run finished before it could be killed"
+    state = Trainer(small(killed, episodes=4, resume=True)).train()
+    assert state.episode == 4
+    assert rows(killed / "episodes.csv") == rows(whole / "episodes.csv")
+    assert rows(killed / "metrics.csv") == rows(whole / "metrics.csv")
+    a = load_skill(whole / "skill").weights
+    b = load_skill(killed / "skill").weights
+    assert all(torch.equal(a[k], b[k]) for k in a)
+
+
+def test_train_args_validate_the_schedule():
+    with pytest.raises(ValueError, match="multiple of checkpoint_every"):
+        dataclasses.replace(small(Path("x")), eval_every=3)
