@@ -27,7 +27,11 @@ from cip_tamp.cip.spec import SkillSpec
 
 
 class Policy(Protocol):
-    """π: one observation (``spec.observation`` order) → one action (``spec.action`` order)."""
+    """π: one observation (``spec.observation`` order) → one action (``spec.action`` order).
+
+    A policy may also define ``start(world, part)``: the executor calls it before each execution, so a
+    stateful or scripted policy (e.g. :class:`~cip_tamp.cip.scripted.HandleFollower`) knows where it acts.
+    """
 
     def __call__(self, observation: np.ndarray) -> np.ndarray: ...
 

@@ -11,12 +11,16 @@ import sys
 from collections.abc import Callable
 
 from cip_tamp import __version__
-from cip_tamp.cli import bench, grasps, info, plan, plot, skills, sweep, train
+from cip_tamp.cli import bench, demo, evaluate, grasps, info, plan, plot, run, skills, sweep, train
 from cip_tamp.errors import CipTampError
 
 Command = tuple[Callable[[argparse.ArgumentParser], None], Callable[[argparse.Namespace], int]]
 
 COMMANDS: dict[str, tuple[str, Command]] = {
+    "demo": ("the main job: open the drawer behind the closed door, headless, with a report and a GIF",
+             (demo.add_arguments, demo.run)),
+    "run": ("plan a PDDL goal and execute it in PyBullet, zero-shot", (run.add_arguments, run.run)),
+    "evaluate": ("success rate of a goal over many randomised scenes", (evaluate.add_arguments, evaluate.run)),
     "info": ("list the robots and domains this installation knows", (info.add_arguments, info.run)),
     "bench": ("run a benchmark and print its figures", (bench.add_arguments, bench.run)),
     "grasps": ("draw a part's perceived, reachable grasps coloured by probability", (grasps.add_arguments, grasps.run)),
@@ -29,13 +33,13 @@ COMMANDS: dict[str, tuple[str, Command]] = {
 
 
 def build_parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(prog="cip-tamp", description=__doc__.splitlines()[0].strip("`: "))
+    parser = argparse.ArgumentParser(prog="cip-tamp", description="Task and motion planning over learned Composable Interaction Primitives (CIPs).")
     parser.add_argument("--version", action="version", version=f"cip-tamp {__version__}")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", required=True)
-    for name, (summary, (add_arguments, run)) in COMMANDS.items():
+    for name, (summary, (add_arguments, run_command)) in COMMANDS.items():
         cmd = sub.add_parser(name, help=summary, description=summary)
         add_arguments(cmd)
-        cmd.set_defaults(run=run)
+        cmd.set_defaults(run=run_command)
     return parser
 
 

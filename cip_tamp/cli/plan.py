@@ -10,31 +10,20 @@ import argparse
 import sys
 from pathlib import Path
 
+from cip_tamp.cli.goal_args import add_goal_arguments, resolve_goal
 from cip_tamp.scene.domain import load_domain
-from cip_tamp.tamp import SkillLibrary, load_planning_domain, load_task_profile, parse_goal, plan_task
-from cip_tamp.tamp.goals import GoalError, read_problem_file
+from cip_tamp.tamp import SkillLibrary, load_planning_domain, load_task_profile, plan_task
 from cip_tamp.tamp.scene_view import SceneView
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument("--domain", help="domain name (a folder in domains/); default: the problem file's")
-    goal = parser.add_mutually_exclusive_group(required=True)
-    goal.add_argument("--goal", help='PDDL goal, e.g. "(open drawer1)" or "(and (open door1) (open drawer1))"')
-    goal.add_argument("--problem", type=Path, help="PDDL problem file with (:domain ...) and (:goal ...)")
-    parser.add_argument("--skills", type=Path, help="skill library folder (default: the data folder's skills/)")
+    add_goal_arguments(parser)
     parser.add_argument("--seed", type=int, default=0, help="scene seed (default: 0)")
     parser.add_argument("--profile", type=Path, help="task-planner profile (default: planner/task.yaml)")
 
 
 def run(args: argparse.Namespace) -> int:
-    if args.problem is not None:
-        domain_name, goal = read_problem_file(args.problem)
-        if args.domain is not None and args.domain != domain_name:
-            raise GoalError(f"{args.problem}: is for domain '{domain_name}', not '{args.domain}'")
-    elif args.domain is None:
-        raise GoalError("--domain is required with --goal")
-    else:
-        domain_name, goal = args.domain, parse_goal(args.goal)
+    domain_name, _, goal = resolve_goal(args)
     scene_domain = load_domain(domain_name)
     world = SceneView(scene_domain, scene_domain.sample_scene(args.seed))
     plan = plan_task(load_planning_domain(domain_name), SkillLibrary.load(args.skills), world, goal,

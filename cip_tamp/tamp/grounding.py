@@ -14,6 +14,7 @@ from typing import Protocol
 
 from cip_tamp.cip.conditions import travel_fraction
 from cip_tamp.errors import CipTampError, UnknownNameError
+from cip_tamp.pddl import And, Atom, Formula, Imply, Not, Or, Quantified
 from cip_tamp.tamp.domain import PlanningDomain
 
 Fact = tuple[str, ...]  # ("open", "door1"), ("blocks", "door1", "drawer1")
@@ -124,3 +125,27 @@ def ground(domain: PlanningDomain, world: WorldView) -> GroundedState:
 
 def _show(fact: Fact) -> str:
     return f"({' '.join(fact)})"
+
+
+def evaluate(formula: Formula, state: GroundedState, binding: Mapping[str, str] | None = None) -> bool:
+    """Does a (goal or precondition) formula hold in ``state``? Variables are bound by ``binding``
+    (names without ``?``) or by a quantifier over the objects of its type (closed world)."""
+    binding = dict(binding or {})
+
+    def value(arg: str) -> str:
+        return binding[arg[1:]] if arg.startswith("?") else arg
+
+    if isinstance(formula, Atom):
+        return state.holds(formula.predicate, *(value(a) for a in formula.args))
+    if isinstance(formula, Not):
+        return not evaluate(formula.arg, state, binding)
+    if isinstance(formula, And):
+        return all(evaluate(f, state, binding) for f in formula.args)
+    if isinstance(formula, Or):
+        return any(evaluate(f, state, binding) for f in formula.args)
+    if isinstance(formula, Imply):
+        return not evaluate(formula.left, state, binding) or evaluate(formula.right, state, binding)
+    (name, type_), *rest = formula.variables
+    inner = formula.body if not rest else Quantified(formula.kind, tuple(rest), formula.body)
+    results = (evaluate(inner, state, {**binding, name: obj}) for obj, t in state.objects.items() if t == type_)
+    return all(results) if formula.kind == "forall" else any(results)

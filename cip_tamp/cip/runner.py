@@ -1,0 +1,78 @@
+"""Running π of one CIP: policy steps judged by β and B until either ends the execution.
+
+Why here, shared: the learning environments (one ``step`` per ``gym`` call) and the plan executor (a
+whole execution) must judge a step identically -- same evidence, same thresholds -- or a skill that
+trained to success would be failed (or passed) differently at plan time.
+"""
+
+from __future__ import annotations
+
+from typing import NamedTuple
+
+import numpy as np
+
+from cip_tamp.cip.interface import Policy
+from cip_tamp.cip.observation import policy_observation
+from cip_tamp.control import (
+    ControlLoop,
+    Evidence,
+    FailureConfig,
+    SuccessConfig,
+    Termination,
+    Verdict,
+    opening,
+)
+
+PUSHING = 0.05  # |Δp| action entries above this count as pushing for B's stuck test
+
+
+class PolicyStep(NamedTuple):
+    verdict: Verdict
+    fraction: float  # the part's fraction of travel after the step (0 closed, 1 open)
+    held: bool
+
+
+class PolicyPhase:
+    """β and B of one execution of a policy on ``part``; call :meth:`step` once per control step."""
+
+    def __init__(self, loop: ControlLoop, part: str, success_fraction: float,
+                 failure: FailureConfig | None = None) -> None:
+        self.loop, self.part = loop, part
+        self.object, self.part_spec = loop.world.scene.part(part)
+        self.travel = abs(self.part_spec.open - self.part_spec.closed)
+        self.termination = Termination(loop.world.robot.spec, SuccessConfig(part, success_fraction * self.travel),
+                                       failure or FailureConfig())
+
+    def reset(self) -> None:
+        self.termination.reset()
+
+    def fraction(self) -> float:
+        q, _ = self.loop.world.object_joint_state(self.part)
+        return float(np.clip(opening(self.part_spec, q) / self.travel, -1.0, 2.0))
+
+    def held(self) -> bool:
+        return self.loop.gripper.grasp(self.object.name, self.part_spec.handle_link).held
+
+    def step(self, action: np.ndarray) -> PolicyStep:
+        action = np.asarray(action, dtype=float)
+        self.loop.step(action)
+        q, _ = self.loop.world.arm_state()
+        held, fraction = self.held(), self.fraction()
+        pushing = bool(np.max(np.abs(action[:3])) > PUSHING)
+        verdict = self.termination.update(Evidence(q, fraction * self.travel, held, pushing))
+        return PolicyStep(verdict, fraction, held)
+
+
+def run_policy(phase: PolicyPhase, policy: Policy) -> tuple[PolicyStep, int]:
+    """π until β or B; returns the last step and the number of control steps taken. A policy with a
+    ``start(world, part)`` method (stateful or scripted ones) is told where it acts first."""
+    phase.reset()
+    start = getattr(policy, "start", None)
+    if start is not None:
+        start(phase.loop.world, phase.part)
+    steps = 0
+    while True:
+        result = phase.step(policy(policy_observation(phase.loop.world, phase.part)))
+        steps += 1
+        if result.verdict.done:
+            return result, steps

@@ -1,0 +1,42 @@
+"""``cip-tamp evaluate``: a goal over N randomised scenes (seeds S, S+1, ...): success rate and the
+failure reasons tallied. ``--json`` prints one JSON object; ``--ray`` runs the scenes in parallel."""
+
+from __future__ import annotations
+
+import argparse
+import json
+
+from cip_tamp.cli.goal_args import add_goal_arguments, resolve_goal
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    add_goal_arguments(parser)
+    parser.add_argument("--scenes", type=int, default=50, help="number of scenes (default: 50)")
+    parser.add_argument("--seed", type=int, default=0, help="first scene seed (default: 0)")
+    parser.add_argument("--max-grasps", type=int, default=3, help="grasps tried per step before replanning")
+    parser.add_argument("--ray", action="store_true", help="run the scenes in parallel on Ray")
+    parser.add_argument("--address", help="Ray cluster address (default: a local Ray)")
+    parser.add_argument("--json", action="store_true", help="print one JSON object")
+
+
+def run(args: argparse.Namespace) -> int:
+    from cip_tamp.tamp.evaluation import evaluate
+    from cip_tamp.tamp.executor import ExecutorConfig
+    from cip_tamp.tamp.session import RunRequest
+
+    if args.scenes < 1:
+        raise SystemExit("cip-tamp evaluate: error: --scenes must be at least 1")
+    domain, goal_text, goal = resolve_goal(args)
+    request = RunRequest(domain, goal_text, goal, args.seed, args.skills,
+                         config=ExecutorConfig(max_grasps=args.max_grasps))
+    result = evaluate(request, args.scenes, args.address, args.ray or args.address is not None,
+                      progress=not args.json)
+    if args.json:
+        print(json.dumps(result))
+        return 0
+    print(f"{domain}: {goal_text} over {args.scenes} scenes from seed {args.seed}")
+    print(f"  success rate {result['success_rate']:.0%}; runs with unexpected contacts "
+          f"{result['runs_with_unexpected_contacts']}; median {result['median_wall_s']:.1f} s per scene")
+    for reason, count in result["failures"].items():
+        print(f"  {count:>3} x {reason}")
+    return 0

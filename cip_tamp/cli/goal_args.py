@@ -1,0 +1,29 @@
+"""The goal options shared by ``plan``, ``run``, ``demo`` and ``evaluate``: a domain and a PDDL goal."""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+
+from cip_tamp.pddl import Formula
+from cip_tamp.tamp.goals import GoalError, parse_goal, read_problem_file
+
+
+def add_goal_arguments(parser: argparse.ArgumentParser, required: bool = True) -> None:
+    parser.add_argument("--domain", help="domain name (a folder in domains/); default: the problem file's")
+    goal = parser.add_mutually_exclusive_group(required=required)
+    goal.add_argument("--goal", help='PDDL goal, e.g. "(open drawer1)" or "(and (open door1) (open drawer1))"')
+    goal.add_argument("--problem", type=Path, help="PDDL problem file with (:domain ...) and (:goal ...)")
+    parser.add_argument("--skills", type=Path, help="skill library folder (default: the data folder's skills/)")
+
+
+def resolve_goal(args: argparse.Namespace) -> tuple[str, str, Formula]:
+    """(domain name, goal text, parsed goal) from ``--domain`` with ``--goal`` or ``--problem``."""
+    if args.problem is not None:
+        domain_name, goal = read_problem_file(args.problem)
+        if args.domain is not None and args.domain != domain_name:
+            raise GoalError(f"{args.problem}: is for domain '{domain_name}', not '{args.domain}'")
+        return domain_name, str(args.problem), goal
+    if args.domain is None:
+        raise GoalError("--domain is required with --goal")
+    return args.domain, args.goal, parse_goal(args.goal)

@@ -1,0 +1,56 @@
+"""``cip-tamp run``: plan a PDDL goal over the skill library and execute it in PyBullet, zero-shot.
+
+Prints the plan, one line per executed step, and where the report (``DIR/report.json``) and, with
+``--record``, the recording (``DIR/run.gif``) went. Exit code 0 when the goal holds at the end, 1 when
+the execution failed (the report says where and why), 2 for bad input.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+from cip_tamp.cli.goal_args import add_goal_arguments, resolve_goal
+
+
+def add_run_arguments(parser: argparse.ArgumentParser, out: str) -> None:
+    parser.add_argument("--seed", type=int, default=0, help="scene seed: object poses and sizes (default: 0)")
+    parser.add_argument("--out", type=Path, default=Path(out), help=f"output folder (default: {out})")
+    parser.add_argument("--max-grasps", type=int, default=3, help="grasps tried per step before replanning")
+    parser.add_argument("--gui", action="store_true", help="open the PyBullet window")
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    add_goal_arguments(parser)
+    add_run_arguments(parser, "out/run")
+    parser.add_argument("--record", action="store_true", help="write DIR/run.gif of the execution")
+
+
+def _print_step(step) -> None:
+    status = "ok" if step.success else f"FAILED at {step.phase}: {step.failure_reason}"
+    tries = len(step.attempts)
+    print(f"  {step.action:<28} {status}  ({tries} grasp{'s' * (tries != 1)}, plan {step.planning_s:.1f} s, "
+          f"execute {step.execution_s:.1f} s)", file=sys.stderr, flush=True)
+
+
+def execute(args: argparse.Namespace, domain: str, goal_text: str, goal, record: bool) -> int:
+    from cip_tamp.tamp.executor import ExecutorConfig
+    from cip_tamp.tamp.session import RunRequest, execute_goal
+
+    request = RunRequest(domain, goal_text, goal, args.seed, args.skills, args.out, record, args.gui,
+                         ExecutorConfig(max_grasps=args.max_grasps))
+    print(f"# {domain}, seed {args.seed}: executing {goal_text}", file=sys.stderr, flush=True)
+    report = execute_goal(request, _print_step)
+    print("plan:")
+    for line in report.plan:
+        print(f"  {line}")
+    verdict = "goal reached" if report.success else f"goal NOT reached: {report.failure}"
+    print(f"{verdict} in {report.wall_time_s:.1f} s wall ({report.sim_time_s:.1f} s simulated)")
+    print(f"report: {args.out / 'report.json'}" + (f", recording: {args.out / 'run.gif'}" if record else ""))
+    return 0 if report.success else 1
+
+
+def run(args: argparse.Namespace) -> int:
+    domain, goal_text, goal = resolve_goal(args)
+    return execute(args, domain, goal_text, goal, args.record)

@@ -1,0 +1,55 @@
+"""Evaluating a goal over many randomised scenes, with no further learning: success rate and why not.
+
+Scenes ``seed, seed+1, ...`` are sampled from the domain's declared ranges; each is one
+:func:`~cip_tamp.tamp.session.execute_goal`. Sequential by default (with a progress bar); on Ray when
+asked (local, or a cluster at ``address``). A scene that cannot be planned counts as a failure with
+its one-line error as the reason -- an evaluation never stops half-way on one bad scene.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import statistics
+from collections import Counter
+from typing import Any
+
+from tqdm import tqdm
+
+from cip_tamp.errors import CipTampError
+from cip_tamp.tamp.session import RunRequest, execute_goal
+
+
+def _one(request: RunRequest) -> dict[str, Any]:
+    try:
+        report = execute_goal(request)
+    except CipTampError as err:
+        return {"seed": request.seed, "success": False, "reason": f"error: {err}", "contacts": 0, "wall_s": 0.0}
+    failed = next((s for s in report.steps if not s.effects_hold), None)
+    reason = "" if report.success else (f"{failed.action}: {failed.phase}/{failed.failure_reason}" if failed
+                                        else report.failure)
+    return {"seed": request.seed, "success": report.success, "reason": reason,
+            "contacts": len(report.unexpected_contacts), "wall_s": report.wall_time_s}
+
+
+def evaluate(request: RunRequest, scenes: int, ray_address: str | None = None, use_ray: bool = False,
+             progress: bool = True) -> dict[str, Any]:
+    """Run ``request`` on ``scenes`` consecutive scene seeds; returns the summary figures."""
+    requests = [dataclasses.replace(request, seed=request.seed + k, out=None, record=False, gui=False)
+                for k in range(scenes)]
+    if use_ray:
+        import ray
+
+        ray.init(address=ray_address, ignore_reinit_error=True, log_to_driver=False)
+        remote = ray.remote(_one)
+        rows = ray.get([remote.remote(r) for r in requests])
+    else:
+        rows = [_one(r) for r in tqdm(requests, desc="scenes", unit="scene", disable=not progress)]
+    wins = sum(r["success"] for r in rows)
+    return {
+        "domain": request.domain, "goal": request.goal_text, "first_seed": request.seed, "scenes": scenes,
+        "success_rate": wins / scenes,
+        "failures": dict(Counter(r["reason"] for r in rows if not r["success"]).most_common()),
+        "runs_with_unexpected_contacts": sum(r["contacts"] > 0 for r in rows),
+        "median_wall_s": statistics.median(r["wall_s"] for r in rows),
+        "per_scene": rows,
+    }

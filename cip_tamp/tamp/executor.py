@@ -1,0 +1,290 @@
+"""Executing a task plan in the world, zero-shot: for each step, grasp from I, head, Γ, π, tail.
+
+Per plan step: perceive the part and rank its reachable grasps by the skill's initiation set I; plan
+the head from wherever the arm is (after the previous skill's retreat -- so the previous tail and this
+head are one stitched motion plan), approach, close Γ, run π until β or B, open, retreat. A failed
+attempt falls back to the next grasp (up to ``max_grasps``); after each step the state is re-grounded
+from the world and the step's effects checked; if they do not hold the task is replanned from the
+re-grounded state (up to ``max_replans``); the run ends with a transit home. The robot moves only under
+control: nothing is teleported.
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Callable
+from dataclasses import dataclass
+
+import numpy as np
+import pinocchio as pin
+
+from cip_tamp.cip.grasp_search import find_grasps
+from cip_tamp.cip.grasps import feature_matrix
+from cip_tamp.cip.initiation import GraspInitiationSet
+from cip_tamp.cip.interface import CIP
+from cip_tamp.cip.runner import PolicyPhase, run_policy
+from cip_tamp.control import ControlLoop, FailureConfig, encode_action
+from cip_tamp.errors import CipTampError
+from cip_tamp.motion import MotionPlanningError, PlanningScene, TailPlan, load_profile, plan_head, plan_tail
+from cip_tamp.motion.execute import ExecutionReport, execute, execute_head, open_gripper
+from cip_tamp.pddl import And, Formula, Not
+from cip_tamp.schema import require
+from cip_tamp.tamp.domain import PlanningDomain
+from cip_tamp.tamp.grounding import GroundedState, evaluate, ground
+from cip_tamp.tamp.library import SkillLibrary
+from cip_tamp.tamp.planner import Plan, PlanningError, PlanStep, plan_task
+from cip_tamp.tamp.report import PHASES, Attempt, RunReport, StepReport
+from cip_tamp.tamp.scene_view import SceneView
+from cip_tamp.world import World
+
+FREE_SPACE_PHASES = ("transit",)  # motions that must not touch anything
+
+
+@dataclass(frozen=True)
+class ExecutorConfig:
+    """How hard the executor tries before it gives up, and the controller settings it runs π with."""
+
+    max_grasps: int = 3  # grasps tried per step before replanning
+    max_replans: int = 1
+    close_steps: int = 8  # control steps holding still while Γ closes on the handle
+    policy_timeout_steps: int = 300  # B's time-out for π (15 s at 20 Hz)
+    motion_profile: str = "default"
+
+    def __post_init__(self) -> None:
+        require(self.max_grasps >= 1, "max_grasps", "expected at least 1")
+        require(self.max_replans >= 0, "max_replans", "expected 0 or more")
+        require(self.close_steps >= 1, "close_steps", "expected at least 1")
+
+
+class SkillNotExecutable(CipTampError):
+    """A registered skill that can be planned with but not run (no policy bound)."""
+
+
+def _bound(skill: CIP) -> CIP:
+    """The skill with a policy to run: loaded skills get their MLP bound from the saved weights."""
+    if skill.policy is not None:
+        return skill
+    from cip_tamp.learning.skill_io import bind_policy  # torch is only needed to execute learned skills
+
+    try:
+        return bind_policy(skill)
+    except CipTampError as err:
+        raise SkillNotExecutable(f"skill '{skill.spec.name}' cannot be executed: {err}") from None
+
+
+def _initiation(skill: CIP) -> GraspInitiationSet | None:
+    if skill.initiation is not None:
+        return skill.initiation
+    data = getattr(skill, "initiation_data", None)
+    return GraspInitiationSet.from_dict(data) if data else None
+
+
+class Executor:
+    """Runs task plans for one world; keeps its controller and planning scene across steps."""
+
+    def __init__(self, world: World, library: SkillLibrary, domain: PlanningDomain,
+                 config: ExecutorConfig = ExecutorConfig(), seed: int = 0) -> None:
+        self.world, self.library, self.domain, self.config, self.seed = world, library, domain, config, seed
+        self.loop = ControlLoop(world)
+        self.profile = load_profile(config.motion_profile)
+        self.planning_scene = PlanningScene(self.loop.model, world.scene, self.profile.collision,
+                                            self._joint_positions())
+        self._touches: list[str] = []
+        self._last_tail: TailPlan | None = None
+
+    # ---- state -----------------------------------------------------------------------------------
+    def _joint_positions(self) -> dict[str, dict[str, float]]:
+        return {name: o.joint_positions() for name, o in self.world.objects.items()}
+
+    def _sync(self) -> None:
+        self.planning_scene.sync(self._joint_positions())
+
+    def plan(self, goal: Formula) -> Plan:
+        return plan_task(self.domain, self.library, SceneView.from_world(self.world), goal)
+
+    def _record(self, reports: list[ExecutionReport]) -> float:
+        for r in reports:
+            if r.phase in FREE_SPACE_PHASES:
+                self._touches += [f"{r.phase}: {link} touched {obj}/{olink}" for link, obj, olink in sorted(r.touches)]
+        return sum(r.duration_s for r in reports)
+
+    # ---- one step --------------------------------------------------------------------------------
+    def _attempt(self, skill: CIP, part: str, grasp, score: float, seed: int) -> Attempt:
+        attempt = Attempt(grasp.index, score)
+        obj, pt = self.world.scene.part(part)
+        allowed = frozenset({f"{obj.name}/{pt.handle_link}"})
+        t0 = time.perf_counter()
+        self._sync()
+        q_now, _ = self.world.arm_state()
+        try:
+            head = plan_head(self.planning_scene, q_now, grasp.X_WG, self.profile, allowed, seed)
+        except MotionPlanningError as err:
+            attempt.reason, attempt.detail = "no_head_plan", str(err)
+            attempt.planning_s = time.perf_counter() - t0
+            return attempt
+        attempt.planning_s = time.perf_counter() - t0
+        t1 = time.perf_counter()
+        self._record(execute_head(self.loop, head))
+        attempt.phase = "grasp"
+        close = np.zeros(13)
+        close[12] = 1.0
+        for _ in range(self.config.close_steps):
+            self.loop.step(close)
+        phase = PolicyPhase(self.loop, part, skill.spec.success.joint.at_least or 1.0,
+                            FailureConfig(timeout_steps=self.config.policy_timeout_steps))
+        if not phase.held():
+            attempt.reason, attempt.detail = "grasp_failed", "the fingers did not close on the handle"
+        else:
+            attempt.phase = "policy"
+            result, attempt.policy_steps = run_policy(phase, skill.policy)
+            attempt.success = result.verdict.success
+            attempt.reason, attempt.detail = result.verdict.reason.value, result.verdict.detail
+            attempt.opened_fraction = result.fraction
+        self._retreat(allowed, seed)
+        attempt.execution_s = time.perf_counter() - t1
+        return attempt
+
+    def _retreat(self, allowed: frozenset[str], seed: int) -> None:
+        """The tail: open Γ and back off along the approach axis. The next skill's head plans on from
+        the retreat's end (one stitched transit); after the last skill the tail's transit goes home."""
+        self._record([open_gripper(self.loop)])
+        self._sync()
+        q_now, _ = self.world.arm_state()
+        try:
+            self._last_tail = plan_tail(self.planning_scene, q_now, self.profile, allowed_contact=allowed, seed=seed)
+        except MotionPlanningError:
+            # No planned way out (e.g. the hand rests against the door it opened): back off compliantly.
+            self._last_tail = None
+            self._back_off()
+            return
+        self._record([execute(self.loop, self._last_tail.retreat, "retreat")])
+
+    def _back_off(self, distance: float = 0.12, steps: int = 12) -> None:
+        """Move the open hand back along its approach axis under the impedance controller: soft, so
+        it slides off whatever it leans on, where a planned (stiff) retreat would be refused."""
+        axis = np.asarray(self.profile.approach.approach_axis, dtype=float)
+        X_WT0 = self.world.proprioception().X_WT
+        kp, kr = np.full(3, 150.0), np.full(3, 50.0)
+        for k in range(1, steps + 1):
+            X_WD = X_WT0 * pin.SE3(np.eye(3), -distance * k / steps * axis / np.linalg.norm(axis))
+            self.loop.step(encode_action(self.world.proprioception().X_WT, X_WD, kp, kr, -1.0))
+
+    def _ranked_grasps(self, skill: CIP, part: str, tried: list[np.ndarray]) -> tuple[list, np.ndarray, dict]:
+        """Perceive ``part`` as it is now and rank its reachable grasps by I (reachability score without
+        one), leaving out grasps like those already ``tried`` (object-frame features within 1 cm / ~10°)."""
+        self._sync()
+        search = find_grasps(self.world, self.planning_scene, part)
+        features = feature_matrix([search.grasps[r.index] for r in search.reachable])
+        fresh = [i for i, f in enumerate(features)
+                 if all(np.linalg.norm(f[:3] - t[:3]) > 0.01 or np.linalg.norm(f[3:9] - t[3:9]) > 0.2 for t in tried)]
+        if not fresh:
+            return [], np.zeros(0), search.rejected
+        initiation = _initiation(skill)
+        if initiation is not None:
+            scores = initiation.probabilities(features[fresh])
+        else:
+            scores = np.array([search.reachable[i].score for i in fresh])
+        order = np.argsort(-scores, kind="stable")
+        return [(search.reachable[fresh[i]], features[fresh[i]]) for i in order], scores[order], search.rejected
+
+    def execute_step(self, step: PlanStep, seed: int) -> StepReport:
+        """Up to ``max_grasps`` attempts; each re-perceives the part first (a failed attempt may have
+        moved it), so a fallback grasp is planned to where the handle is now."""
+        report = StepReport(str(step))
+        skill = _bound(self.library.get(step.skill))
+        part = step.binding[skill.spec.success.object]
+        tried: list[np.ndarray] = []
+        for k in range(self.config.max_grasps):
+            t0 = time.perf_counter()
+            ranked, scores, rejected = self._ranked_grasps(skill, part, tried)
+            report.planning_s += time.perf_counter() - t0
+            if k == 0:
+                report.candidates = len(ranked)
+            if not ranked:
+                if k == 0:
+                    report.failure_reason = "no_reachable_grasp"
+                    report.detail = f"no reachable grasp on {part}'s handle (filters: {rejected})"
+                break
+            grasp, features = ranked[0]
+            tried.append(features)
+            attempt = self._attempt(skill, part, grasp, float(scores[0]), seed + k)
+            report.attempts.append(attempt)
+            report.planning_s += attempt.planning_s
+            report.execution_s += attempt.execution_s
+            if attempt.success:
+                break
+            self._go_home(seed + k)  # a safe start for the next grasp: heads plan well from home
+        if not report.attempts:
+            return report
+        last = report.attempts[-1]
+        report.success = last.success
+        report.grasp = {"index": last.grasp, "score": last.score}
+        if report.success:
+            report.phase = "done"
+        else:  # the furthest any grasp got, and why the last one stopped
+            report.phase = max((a.phase for a in report.attempts), key=PHASES.index)
+            report.failure_reason, report.detail = last.reason, last.detail
+        return report
+
+    # ---- whole runs ------------------------------------------------------------------------------
+    def _state(self) -> GroundedState:
+        return ground(self.domain, SceneView.from_world(self.world))
+
+    def _effects_hold(self, step: PlanStep) -> bool:
+        """Re-ground from the world: are the step's add effects true now (and its deletes false)?"""
+        spec = self.library.get(step.skill).spec.pddl
+        state = self._state()
+        effects = And((*spec.add_atoms, *(Not(a) for a in spec.delete_atoms)))
+        return evaluate(effects, state, step.binding)
+
+    def _go_home(self, seed: int = 0) -> bool:
+        """The last tail's transit home from where its retreat ended; after a compliant back-off (no
+        tail planned) a fresh tail is planned from wherever the arm is. Returns whether it got home."""
+        if self._last_tail is None:
+            self._sync()
+            try:
+                self._last_tail = plan_tail(self.planning_scene, self.world.arm_state()[0], self.profile, seed=seed)
+            except MotionPlanningError:
+                return False
+            self._record([execute(self.loop, self._last_tail.retreat, "retreat")])
+        self._record([execute(self.loop, self._last_tail.transit, "transit")])
+        self._last_tail = None
+        return True
+
+    def run(self, goal_text: str, goal: Formula, on_step: Callable[[StepReport], None] | None = None) -> RunReport:
+        """Plan ``goal`` from the grounded world and execute it; ``on_step`` sees each step's report."""
+        t0, sim0 = time.perf_counter(), self.world.time
+        report = RunReport(goal_text, self.seed)
+        plan = self.plan(goal)  # a goal no skill reaches raises here: nothing has moved yet
+        report.plan = [str(s) for s in plan.steps]
+        report.task_planning_s = plan.grounding_s + plan.planning_s
+        queue, k = list(plan.steps), 0
+        while queue:
+            step = queue.pop(0)
+            step_report = self.execute_step(step, self.seed + 100 * k)
+            k += 1
+            step_report.effects_hold = step_report.success and self._effects_hold(step)
+            report.steps.append(step_report)
+            if on_step is not None:
+                on_step(step_report)
+            if step_report.effects_hold:
+                continue
+            if report.replans >= self.config.max_replans:
+                report.failure = f"step '{step}' failed ({step_report.failure_reason or 'effects do not hold'})"
+                break
+            report.replans += 1
+            try:
+                plan = self.plan(goal)
+            except PlanningError as err:
+                report.failure = f"replanning after '{step}' failed: {err}"
+                break
+            report.plan += [f"(replan) {s}" for s in plan.steps]
+            queue = list(plan.steps)
+        self._go_home(self.seed)
+        report.success = not report.failure and evaluate(goal, self._state())
+        if not report.success and not report.failure:
+            report.failure = "the goal does not hold after the plan ran"
+        report.unexpected_contacts = self._touches
+        report.wall_time_s = time.perf_counter() - t0
+        report.sim_time_s = self.world.time - sim0
+        return report

@@ -1,0 +1,87 @@
+"""Executing plans in PyBullet: a registered scripted skill end to end, a stuck door, bad input."""
+
+from __future__ import annotations
+
+import importlib.util
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+import yaml
+
+from cip_tamp.cip.scripted import HandleFollower, ScriptedSkill
+from cip_tamp.scene import load_domain
+from cip_tamp.tamp import SkillLibrary, load_planning_domain, parse_goal
+from cip_tamp.tamp.executor import Executor, ExecutorConfig
+from cip_tamp.world import World
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def _example(name: str):
+    spec = importlib.util.spec_from_file_location(name, ROOT / "examples" / f"{name}.py")
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+@pytest.mark.slow
+def test_registered_scripted_skill_opens_the_drawer(tmp_path):
+    report = _example("scripted_skill").main(seed=0, out=tmp_path)
+    assert report.success and report.plan == ["pull_drawer_scripted drawer1"]
+    (step,) = report.steps
+    assert step.phase == "done" and step.effects_hold and step.candidates > 0
+    assert step.attempts[-1].reason == "success" and step.attempts[-1].opened_fraction >= 0.8
+    assert report.unexpected_contacts == []
+    saved = (tmp_path / "report.json").read_text()
+    assert '"success": true' in saved and '"plan"' in saved and '"wall_time_s"' in saved
+
+
+@pytest.mark.slow
+def test_a_door_too_stiff_to_open_fails_with_reasons_not_a_hang(tmp_path):
+    scene = yaml.safe_load((ROOT / "domains/kitchen/scene.yaml").read_text())
+    door = scene["objects"][0]["cabinet"]["door"]
+    door["friction"], door["catch"] = 500.0, {"angle_deg": 3.0, "torque": 500.0}
+    path = tmp_path / "scene.yaml"
+    path.write_text(yaml.safe_dump(scene))
+    drawer_example = _example("scripted_skill").scripted_open_drawer()
+    door_spec = drawer_example.spec.__class__(**{
+        **drawer_example.spec.__dict__, "name": "pull_door_scripted", "object_type": "door",
+        "pddl": drawer_example.spec.pddl.__class__(parameters={"o": "door"}, precondition=("(not (open ?o))",),
+                                                   add=("(open ?o)",), delete=("(closed ?o)",))})
+    library = SkillLibrary([ScriptedSkill(door_spec, HandleFollower()), drawer_example])
+    with World.from_domain(load_domain(path), seed=0) as world:
+        executor = Executor(world, library, load_planning_domain("kitchen"),
+                            ExecutorConfig(max_grasps=2, max_replans=0, policy_timeout_steps=100))
+        report = executor.run("(open drawer1)", parse_goal("(open drawer1)"))
+        assert world.object_joint_state("door1")[0] < 0.1
+    assert not report.success and "pull_door_scripted door1" in report.failure
+    (step,) = report.steps
+    assert 1 <= len(step.attempts) <= 2 and not step.effects_hold
+    assert all(a.reason in {"stuck", "timeout", "contact_lost", "joint_limit", "no_head_plan", "grasp_failed"}
+               for a in step.attempts)
+
+
+def _cli(*args: str) -> subprocess.CompletedProcess:
+    return subprocess.run([sys.executable, "-m", "cip_tamp.cli.main", *args], capture_output=True, text=True,
+                          check=False)
+
+
+@pytest.mark.parametrize("goal, message", [
+    ("(open drawer1", "goal"),
+    ("(open drawer9)", "drawer9"),
+    ("(shiny drawer1)", "shiny"),
+])
+def test_run_rejects_bad_goals_in_one_line(goal, message, tmp_path):
+    out = _cli("run", "--domain", "kitchen", "--goal", goal, "--out", str(tmp_path / "run"))
+    assert out.returncode == 2, out.stderr
+    errors = [line for line in out.stderr.splitlines() if "error" in line]
+    assert len(errors) == 1 and message in errors[0]
+    assert not (tmp_path / "run").exists()
+
+
+def test_run_without_skills_says_which_is_missing(tmp_path):
+    out = _cli("run", "--domain", "kitchen", "--goal", "(open drawer1)", "--skills", str(tmp_path),
+               "--out", str(tmp_path / "run"))
+    assert out.returncode == 2 and "missing skill" in out.stderr
