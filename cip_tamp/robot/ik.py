@@ -9,10 +9,12 @@ found (the naive-IK ablation).
 from __future__ import annotations
 
 from dataclasses import dataclass
+from math import sqrt
 from typing import NamedTuple
 
 import numpy as np
 import pinocchio as pin
+from scipy.linalg.lapack import dgesv as _dgesv
 
 from cip_tamp.errors import CipTampError
 from cip_tamp.robot.model import RobotModel
@@ -70,24 +72,55 @@ class NoIKSolution(CipTampError):
 
 
 def _descend(model: RobotModel, fid: int, X_WT: pin.SE3, q: np.ndarray, cfg: IKConfig) -> tuple[np.ndarray, np.ndarray, int]:
-    """One damped-least-squares descent from ``q``, clipped to the limits each step."""
+    """One damped-least-squares descent from ``q``, clipped to the limits each step.
+
+    The loop is the hot path of every head and tail (a failing seed burns its whole budget), so its
+    Python overhead is cut to the bone while the arithmetic stays bit for bit that of the textbook
+    form (``framesForwardKinematics``, ``np.linalg.solve``, ``np.linalg.norm``, ``np.clip``): the
+    configuration buffer is reused, only the TCP frame is placed, the 6×6 system goes straight to
+    LAPACK's ``dgesv`` (the LU ``np.linalg.solve`` calls, without its Python-side checks; ~5 µs
+    instead of ~25), norms are ``sqrt(x·x)`` as in ``np.linalg.norm``.
+    """
     m, d = model.model, model.data
+    qf = model.full_q(q)
+    arm_q, arm_v = _index(model.arm_q_index), _index(model.arm_v_index)
+    lower, upper = model.lower, model.upper
+    damping = cfg.damping * np.eye(6)
+    pos_tol, rot_tol, max_step = cfg.position_tolerance, cfg.rotation_tolerance, cfg.max_step
     err = np.full(6, np.inf)
     for it in range(cfg.max_iterations):
-        qf = model.full_q(q)
-        pin.framesForwardKinematics(m, d, qf)
-        X_FT = d.oMf[fid].actInv(X_WT)
+        qf[arm_q] = q
+        pin.forwardKinematics(m, d, qf)
+        X_FT = pin.updateFramePlacement(m, d, fid).actInv(X_WT)
         err = pin.log6(X_FT).vector
-        if np.linalg.norm(err[:3]) < cfg.position_tolerance and np.linalg.norm(err[3:]) < cfg.rotation_tolerance:
+        p, r = err[:3], err[3:]
+        if sqrt(p @ p) < pos_tol and sqrt(r @ r) < rot_tol:
             return q, err, it
-        J = pin.computeFrameJacobian(m, d, qf, fid, pin.LOCAL)[:, model.arm_v_index]
+        J = pin.computeFrameJacobian(m, d, qf, fid, _LOCAL)[:, arm_v]
         Jl = pin.Jlog6(X_FT.inverse()) @ J
-        dq = Jl.T @ np.linalg.solve(Jl @ Jl.T + cfg.damping * np.eye(6), err)
-        norm = np.linalg.norm(dq)
-        if norm > cfg.max_step:
-            dq *= cfg.max_step / norm
-        q = np.clip(q + dq, model.lower, model.upper)
+        dq = Jl.T @ _solve(Jl @ Jl.T + damping, err)
+        norm = sqrt(dq @ dq)
+        if norm > max_step:
+            dq *= max_step / norm
+        q = np.minimum(np.maximum(q + dq, lower), upper)
     return q, err, cfg.max_iterations
+
+
+_LOCAL = pin.ReferenceFrame.LOCAL
+
+
+def _index(index: np.ndarray) -> slice | np.ndarray:
+    """A contiguous index array as a slice (a view, no copy), else the array."""
+    if len(index) and np.array_equal(index, np.arange(index[0], index[0] + len(index))):
+        return slice(int(index[0]), int(index[0]) + len(index))
+    return index
+
+
+def _solve(A: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """``np.linalg.solve(A, b)`` for one small system, through LAPACK's ``dgesv`` directly (the same
+    LU with partial pivoting); a singular ``A`` falls back to numpy, which raises as before."""
+    _, _, x, info = _dgesv(A, b)
+    return x if info == 0 else np.linalg.solve(A, b)
 
 
 def solve_ik(
@@ -104,12 +137,16 @@ def solve_ik(
     configurations drawn from ``config.seed``. Raises :class:`NoIKSolution` when none converges.
     """
     fid = model.frame_id(frame)
-    rng = np.random.default_rng(config.seed)
+    rng = None  # made at the first restart: a descent that converges from q_start needs none
     start = np.asarray(model.spec.home if q_start is None else q_start, dtype=float)
     found: list[IKSolution] = []
     best = (np.inf, np.inf)
     for attempt in range(config.restarts):
-        q0 = np.clip(start, model.lower, model.upper) if attempt == 0 else model.random_configuration(rng)
+        if attempt == 0:
+            q0 = np.clip(start, model.lower, model.upper)
+        else:
+            rng = np.random.default_rng(config.seed) if rng is None else rng
+            q0 = model.random_configuration(rng)
         q, err, iters = _descend(model, fid, X_WT, q0, config)
         pe, re = float(np.linalg.norm(err[:3])), float(np.linalg.norm(err[3:]))
         if pe + re < sum(best):
