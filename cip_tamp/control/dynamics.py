@@ -13,7 +13,7 @@ from typing import NamedTuple
 
 import numpy as np
 import pinocchio as pin
-from scipy.linalg.lapack import dposv
+from scipy.linalg.lapack import dposv, dpotrf, dpotrs
 
 from cip_tamp.errors import CipTampError
 from cip_tamp.robot import RobotModel
@@ -53,10 +53,10 @@ class ArmDynamicsModel:
         q = np.asarray(q, dtype=float)
         dq = np.asarray(dq, dtype=float)
         pin.computeAllTerms(m, d, q, dq)
-        pin.updateFramePlacements(m, d)
+        X_WT = pin.updateFramePlacement(m, d, fid)  # the TCP only, returned as a copy
         J = pin.getFrameJacobian(m, d, fid, pin.LOCAL_WORLD_ALIGNED)
         Minv = pin.computeMinverse(m, d, q)
-        return ArmDynamics(q, dq, d.oMf[fid].copy(), J, d.M.copy(), Minv, d.nle.copy(), J @ dq)
+        return ArmDynamics(q, dq, X_WT, J, d.M.copy(), Minv, d.nle.copy(), np.dot(J, dq))
 
 
 class ControlTorque(NamedTuple):
@@ -90,3 +90,20 @@ def spd_solve(A: np.ndarray, b: np.ndarray) -> np.ndarray:
     if info != 0:
         raise CipTampError(f"matrix not positive definite (LAPACK dposv info {info}); is the arm singular?")
     return x
+
+
+class NullSpace:
+    """(I − J⁺J)·acc for one J, with J Jᵀ factored once: σ asks for several projections per physics
+    step, and the factorisation is most of each one. Same LAPACK calls as :func:`spd_solve` (dposv is
+    dpotrf then dpotrs), so the result is :meth:`ControlTorque.nullspace_acceleration`'s, bit for bit.
+    """
+
+    def __init__(self, J: np.ndarray) -> None:
+        self.J, self.JT = J, J.T
+        self._factor, info = dpotrf(np.dot(J, J.T))
+        if info != 0:
+            raise CipTampError(f"matrix not positive definite (LAPACK dpotrf info {info}); is the arm singular?")
+
+    def project(self, acc: np.ndarray) -> np.ndarray:
+        x, _ = dpotrs(self._factor, np.dot(self.J, acc))
+        return acc - np.dot(self.JT, x)

@@ -22,7 +22,7 @@ from cip_tamp.control.action import ActionConfig, OSCTarget, decode_action
 from cip_tamp.control.dynamics import ArmDynamics, ArmDynamicsModel, ControlTorque
 from cip_tamp.control.gripper import GraspController, GripperConfig
 from cip_tamp.control.joint_impedance import JointImpedanceConfig, JointTrajectory, joint_impedance_torque
-from cip_tamp.control.osc import OSCConfig, osc_torque
+from cip_tamp.control.osc import OSCConfig, OSCLaw
 from cip_tamp.control.safety import SafetyConfig, SafetyEnvelope
 from cip_tamp.robot import RobotModel
 from cip_tamp.robot.spec import robots_dir
@@ -68,6 +68,7 @@ class ControlLoop:
         self.dynamics = ArmDynamicsModel(self.model)
         self.safety = SafetyEnvelope(spec, self.config.safety, world.dt)
         self.gripper = GraspController(world, self.config.gripper)
+        self._osc = OSCLaw(self.config.osc)
         self.last_torque = np.zeros(spec.dof)
         self.reset()
 
@@ -95,15 +96,17 @@ class ControlLoop:
         ``disturb`` runs before every physics step (external forces last one step in PyBullet).
         """
         q, dq = self.world.arm_state()
-        target = decode_action(action, self.dynamics.at(q, dq).X_WT, self.config.action)
+        dyn = self.dynamics.at(q, dq)  # also the first substep's: nothing moves before it
+        target = decode_action(action, dyn.X_WT, self.config.action)
         target = self.safety.cap_target(target)
         self.gripper.command(target.gripper)
-        peak = np.zeros_like(q)
-        for _ in range(self.world.config.substeps):
-            q, dq = self.world.arm_state()
-            dyn = self.dynamics.at(q, dq)
-            peak = np.maximum(peak, np.abs(self._substep(osc_torque(dyn, target, self.config.osc), dyn, disturb)))
-        return StepReport(target, peak)
+        self._osc.hold(target)
+        taus = []
+        for i in range(self.world.config.substeps):
+            if i:
+                dyn = self.dynamics.at(*self.world.arm_state())
+            taus.append(self._substep(self._osc(dyn), dyn, disturb))
+        return StepReport(target, np.max(np.abs(taus), axis=0))
 
     def track(self, trajectory: JointTrajectory, settle: float = 0.0) -> np.ndarray:
         """Follow a joint trajectory with joint impedance at the physics rate (plus ``settle`` s); the

@@ -15,9 +15,11 @@ from dataclasses import dataclass
 
 import numpy as np
 import pinocchio as pin
+from scipy.linalg.lapack import dposv
 
 from cip_tamp.control.action import OSCTarget
-from cip_tamp.control.dynamics import ArmDynamics, ControlTorque, spd_solve
+from cip_tamp.control.dynamics import ArmDynamics, ControlTorque
+from cip_tamp.errors import CipTampError
 from cip_tamp.schema import require
 
 _DIAGONAL_BLOCKS = np.zeros((6, 6))
@@ -44,15 +46,47 @@ def pose_error(X_WT: pin.SE3, X_WD: pin.SE3) -> np.ndarray:
 
 def osc_torque(dyn: ArmDynamics, target: OSCTarget, config: OSCConfig = OSCConfig()) -> ControlTorque:
     """Joint torques that drive the TCP towards ``target`` with its stiffness."""
-    J, JT = dyn.J, dyn.J.T
-    lam_inv = J @ dyn.Minv @ JT
-    lam_inv.flat[::7] += config.regularisation
-    k = target.stiffness
-    acc = k * pose_error(dyn.X_WT, target.X_WD) - (2.0 * config.damping_ratio) * np.sqrt(k) * dyn.twist
-    # Λ⁻¹ with its off-diagonal blocks zeroed is blockdiag(Λₚ⁻¹, Λ_R⁻¹); Cholesky solves (LAPACK
-    # directly: numpy's inv costs 4× as much per call at this size, which is all that matters here).
-    wrench = spd_solve(lam_inv * _DIAGONAL_BLOCKS, acc)
-    # null-space damping −d_n Nᵀ M q̇ = −d_n (M q̇ − Jᵀ Λ J q̇)
-    wrench += config.nullspace_damping * spd_solve(lam_inv, dyn.twist)
-    task = JT @ wrench - config.nullspace_damping * (dyn.M @ dyn.dq)
-    return ControlTorque(task, dyn.bias, J)
+    return OSCLaw(config, target)(dyn)
+
+
+class OSCLaw:
+    """:func:`osc_torque` with one target held: what depends only on the target and the config (its
+    pose as arrays, √K damping) is computed once per policy step, not at every physics step.
+
+    Why a class: the controller runs 12 times per policy step, and at 6×6/7×7 every numpy call's
+    overhead (~1 µs) is what costs, not the arithmetic. The expressions are :func:`osc_torque`'s,
+    in the same order, so the torques are the same to the last bit.
+    """
+
+    def __init__(self, config: OSCConfig = OSCConfig(), target: OSCTarget | None = None) -> None:
+        self.config = config
+        self._regularisation = config.regularisation * np.eye(6)
+        if target is not None:
+            self.hold(target)
+
+    def hold(self, target: OSCTarget) -> None:
+        k = target.stiffness
+        self.target = target
+        self._p_d, self._R_d = target.X_WD.translation, target.X_WD.rotation
+        self._k, self._kd = k, (2.0 * self.config.damping_ratio) * np.sqrt(k)
+
+    def __call__(self, dyn: ArmDynamics) -> ControlTorque:
+        # np.dot, not @: the same BLAS calls (bit-identical results) with a third less overhead
+        dot, d_n = np.dot, self.config.nullspace_damping
+        J, JT = dyn.J, dyn.J.T
+        lam_inv = dot(dot(J, dyn.Minv), JT)
+        lam_inv += self._regularisation  # + 0.0 off the diagonal: exact
+        X = dyn.X_WT
+        error = np.empty(6)
+        np.subtract(self._p_d, X.translation, out=error[:3])
+        error[3:] = pin.log3(dot(self._R_d, X.rotation.T))
+        acc = self._k * error - self._kd * dyn.twist
+        # Λ⁻¹ with its off-diagonal blocks zeroed is blockdiag(Λₚ⁻¹, Λ_R⁻¹); Cholesky solves (LAPACK
+        # directly: numpy's inv costs 4× as much per call at this size, which is all that matters here).
+        _, wrench, info = dposv(lam_inv * _DIAGONAL_BLOCKS, acc)
+        # null-space damping −d_n Nᵀ M q̇ = −d_n (M q̇ − Jᵀ Λ J q̇)
+        _, damp, info2 = dposv(lam_inv, dyn.twist)
+        if info or info2:
+            raise CipTampError(f"Λ⁻¹ not positive definite (LAPACK dposv info {info or info2}); is the arm singular?")
+        wrench += d_n * damp
+        return ControlTorque(dot(JT, wrench) - d_n * dot(dyn.M, dyn.dq), dyn.bias, J)

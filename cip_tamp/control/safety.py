@@ -28,7 +28,7 @@ from dataclasses import dataclass, fields
 import numpy as np
 
 from cip_tamp.control.action import OSCTarget
-from cip_tamp.control.dynamics import ArmDynamics, ControlTorque
+from cip_tamp.control.dynamics import ArmDynamics, ControlTorque, NullSpace
 from cip_tamp.robot import RobotSpec
 from cip_tamp.schema import require
 
@@ -83,13 +83,17 @@ class SafetyEnvelope:
         self.torque_limit = np.array(spec.limits.torque)
         self.max_torque_step = config.torque_rate_limit * dt
         self.counters = SafetyCounters()
+        self._lower, self._upper = self.lower.tolist(), self.upper.tolist()
+        self._torque_limit = self.torque_limit.tolist()
         self._last = np.zeros(spec.dof)
         self._latched = np.zeros(spec.dof, dtype=bool)
+        self._latched_list = [False] * spec.dof
 
     def reset(self, torque: np.ndarray) -> None:
         """Start a new episode from ``torque`` (e.g. gravity at rest), so the rate limit does not sag."""
         self._last = np.asarray(torque, dtype=float).copy()
         self._latched[:] = False
+        self._latched_list = [False] * len(self._latched_list)
         self.counters = SafetyCounters()
 
     def cap_target(self, target: OSCTarget) -> OSCTarget:
@@ -107,41 +111,85 @@ class SafetyEnvelope:
         if not self.config.enabled:
             tau = command.total
         else:
-            tau = self._limit(*self._keep_off_limits(dyn, command))
+            dist, away, near, alpha = self._scan(dyn, command)
+            if any(near):
+                tau = self._limit(*self._keep_off_limits(dyn, command, dist, away, near))
+            else:  # the usual case: only the torque and rate limits act, and _scan has scaled the task
+                self._latched[:] = False
+                self.counters.task_scaled += int(alpha < 1.0)
+                tau = np.array([_clamp(b + alpha * e, t) for b, e, t in
+                                zip(command.bias.tolist(), command.task.tolist(), self._torque_limit)])
         self._last = tau
         return tau
 
-    def _keep_off_limits(self, dyn: ArmDynamics, command: ControlTorque
-                         ) -> tuple[np.ndarray, np.ndarray | None, np.ndarray]:
-        """(compensation, σ's own torque or None when it adds none, what is left of the task's)."""
-        cfg, q, dq = self.config, dyn.q, dyn.dq
-        to_lower, to_upper = q - self.lower, self.upper - q
-        dist = np.minimum(to_lower, to_upper)
-        away = np.where(to_lower < to_upper, 1.0, -1.0)
-        # Judge the zones on the distance left after braking at half the joint's torque, so a fast
-        # joint is caught while it can still stop.
-        closing = np.maximum(-away * dq, 0.0)
-        braking = closing**2 * np.diag(dyn.M) / self.torque_limit
-        judged = dist - braking
-        near = judged < cfg.sigma1
-        self._latched = (self._latched | (judged < cfg.sigma2)) & near
-        if not near.any():
-            return command.bias, None, command.task
-        acc_task = dyn.Minv @ command.task
-        acc_task = self._reroute(acc_task, near & (away * acc_task < 0.0), command)
+    def _scan(self, dyn: ArmDynamics, command: ControlTorque
+              ) -> tuple[list[float], list[float], list[bool], float]:
+        """One pass over the joints, in plain floats (for 7 joints a Python loop costs a fraction of
+        the two dozen numpy calls it replaces, and this runs every physics step): per joint the
+        distance to the nearer limit, the direction away from it and whether it is judged inside σ1
+        (latches updated), and the task's scale into the torque and rate limits as :meth:`_limit`
+        computes it when σ adds nothing (the same operations in the same order as
+        :func:`_largest_scale`, so the same number). Inlined, not calls: that is where the time went.
+        """
+        sigma1, sigma2, step = self.config.sigma1, self.config.sigma2, self.max_torque_step
+        dist, away, near, latched = [], [], [], []
+        s = 1.0
+        for q, dq, m, lower, upper, t, was, b, e, x in zip(
+                dyn.q.tolist(), dyn.dq.tolist(), dyn.M.diagonal().tolist(), self._lower, self._upper,
+                self._torque_limit, self._latched_list, command.bias.tolist(), command.task.tolist(),
+                self._last.tolist()):
+            to_lower, to_upper = q - lower, upper - q
+            if to_lower < to_upper:
+                a, d = 1.0, to_lower
+            else:
+                a, d = -1.0, to_upper
+            closing = max(-a * dq, 0.0)
+            # Judge the zones on the distance left after braking at half the joint's torque, so a
+            # fast joint is caught while it can still stop.
+            judged = d - closing * closing * m / t
+            is_near = judged < sigma1
+            dist.append(d)
+            away.append(a)
+            near.append(is_near)
+            latched.append((was or judged < sigma2) and is_near)
+            # the torque limit and the rate limit around the last torque: [max(-t, x - step), min(t, x + step)]
+            if e > 0.0:
+                high = min(t, x + step)
+                if b + s * e > high:
+                    s = (high - b) / e
+                    if not s > 0.0:
+                        s = 0.0
+            elif e < 0.0:
+                low = max(-t, x - step)
+                if b + s * e < low:
+                    s = (low - b) / e
+                    if not s > 0.0:
+                        s = 0.0
+        self._latched_list = latched
+        return dist, away, near, s
+
+    def _keep_off_limits(self, dyn: ArmDynamics, command: ControlTorque, dist_l: list[float],
+                         away_l: list[float], near_l: list[bool]) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """(compensation, σ's own torque, what is left of the task's) while some joint is near a limit."""
+        cfg, dq = self.config, dyn.dq
+        dist, away, near = np.array(dist_l), np.array(away_l), np.array(near_l)
+        self._latched = np.array(self._latched_list)
+        nullspace = NullSpace(command.J)
+        acc_task = np.dot(dyn.Minv, command.task)
+        acc_task = self._reroute(acc_task, near & (away * acc_task < 0.0), nullspace)
         acc_task[self._latched] = 0.0
         push = np.where(near, away * cfg.nullspace_stiffness * (cfg.sigma1 - dist)
                         - 2.0 * np.sqrt(cfg.nullspace_stiffness) * dq, 0.0)
-        acc_safe = command.nullspace_acceleration(push)
+        acc_safe = nullspace.project(push)
         self.counters.nullspace += 1
         if self._latched.any():
             k = cfg.restoring_stiffness
             restore = away * k * (cfg.sigma1 - dist) - 2.0 * np.sqrt(k) * dq
             acc_safe[self._latched] = restore[self._latched]
             self.counters.restoring += 1
-        return command.bias, dyn.M @ acc_safe, dyn.M @ acc_task
+        return command.bias, np.dot(dyn.M, acc_safe), np.dot(dyn.M, acc_task)
 
-    def _reroute(self, acc: np.ndarray, towards: np.ndarray, command: ControlTorque) -> np.ndarray:
+    def _reroute(self, acc: np.ndarray, towards: np.ndarray, nullspace: NullSpace) -> np.ndarray:
         """Stop the task's acceleration of the ``towards`` joints, through the null space if it can.
 
         Adding a null-space acceleration leaves the task's TCP acceleration as it was, so the task
@@ -151,7 +199,7 @@ class SafetyEnvelope:
         for j in np.flatnonzero(towards):
             unit = np.zeros_like(acc)
             unit[j] = 1.0
-            column = command.nullspace_acceleration(unit)
+            column = nullspace.project(unit)
             if column[j] > self.config.nullspace_reach:
                 acc = acc - column * (acc[j] / column[j])
                 self.counters.task_rerouted += 1
@@ -169,28 +217,37 @@ class SafetyEnvelope:
         A restoring torque (σ2) may break the rate limit, never the torque limit: the shoulder
         torques it must drop to stop a wrist joint otherwise fell 4 Nm per step while the wrist ran on.
         """
-        step = self.max_torque_step
-        lo = np.maximum(-self.torque_limit, self._last - step)
-        hi = np.minimum(self.torque_limit, self._last + step)
-        base = bias
+        step, limit = self.max_torque_step, self._torque_limit
+        # Plain floats, as in _zones: the same IEEE operations as the numpy expressions, in a third of the time.
+        last = self._last.tolist()
+        lo = [max(-t, x - step) for t, x in zip(limit, last)]
+        hi = [min(t, x + step) for t, x in zip(limit, last)]
+        base = bias.tolist()
         if safe is not None:
-            urgent = bool(self._latched.any())
-            beta = _largest_scale(bias, safe, -self.torque_limit if urgent else lo, self.torque_limit if urgent else hi)
+            urgent = any(self._latched_list)
+            extra = safe.tolist()
+            beta = _largest_scale(base, extra, [-t for t in limit] if urgent else lo, limit if urgent else hi)
             self.counters.safety_scaled += int(beta < 1.0)
-            base = bias + beta * safe
-        alpha = _largest_scale(base, task, lo, hi)
+            base = [b + beta * e for b, e in zip(base, extra)]
+        extra = task.tolist()
+        alpha = _largest_scale(base, extra, lo, hi)
         self.counters.task_scaled += int(alpha < 1.0)
-        tau = base + alpha * task
-        return np.minimum(np.maximum(tau, -self.torque_limit), self.torque_limit)  # bias alone too big
+        # clipped again: compensation alone may be too big
+        return np.array([_clamp(b + alpha * e, t) for b, e, t in zip(base, extra, limit)])
 
 
-def _largest_scale(base: np.ndarray, extra: np.ndarray, lo: np.ndarray, hi: np.ndarray) -> float:
+def _clamp(x: float, t: float) -> float:
+    """np.clip's value for one float."""
+    return min(max(x, -t), t)
+
+
+def _largest_scale(base: list[float], extra: list[float], lo: list[float], hi: list[float]) -> float:
     """The largest s ∈ [0, 1] with lo ≤ base + s·extra ≤ hi wherever base itself is inside.
 
     Plain floats: for 7 joints a Python loop costs a third of the equivalent numpy expression.
     """
     s = 1.0
-    for b, e, low, high in zip(base.tolist(), extra.tolist(), lo.tolist(), hi.tolist()):
+    for b, e, low, high in zip(base, extra, lo, hi):
         if e > 0.0 and b + s * e > high:
             s = max(0.0, (high - b) / e)
         elif e < 0.0 and b + s * e < low:

@@ -28,8 +28,9 @@ class SimRobot:
         self.tcp = self.index.link(spec.tcp_frame)
         pads = spec.gripper.pad_links if spec.gripper else ()
         self.pads = [self.index.link(name) for name in pads]
-        self._tau = np.zeros(spec.dof)
-        self._tau_max = np.asarray(spec.limits.torque)
+        self._tau_max = np.asarray(spec.limits.torque, dtype=float)
+        self._tau_min = -self._tau_max
+        self.set_torques(np.zeros(spec.dof))
         # the joints start with holding velocity motors: free them so torques act alone
         p.setJointMotorControlArray(self.body, self.arm, p.VELOCITY_CONTROL, forces=[0.0] * len(self.arm),
                                     physicsClientId=client)
@@ -38,7 +39,7 @@ class SimRobot:
         q = np.asarray(self.spec.home if q is None else q, dtype=float)
         for j, v in zip(self.arm, q):
             p.resetJointState(self.body, j, float(v), 0.0, physicsClientId=self.client)
-        self._tau = np.zeros(self.spec.dof)
+        self.set_torques(np.zeros(self.spec.dof))
         if self.spec.gripper:
             w = self.spec.gripper.max_width if width is None else width
             for j in self.fingers:
@@ -47,10 +48,12 @@ class SimRobot:
 
     def set_torques(self, tau: np.ndarray) -> None:
         """Held (and re-sent every physics step, PyBullet forgets them) until the next command."""
-        self._tau = np.clip(np.asarray(tau, dtype=float), -self._tau_max, self._tau_max)
+        # np.clip's own result, without its Python-level dispatch (this runs every physics step)
+        self._tau = np.minimum(np.maximum(np.asarray(tau, dtype=float), self._tau_min), self._tau_max)
+        self._forces = self._tau.tolist()
 
     def apply_torques(self) -> None:
-        p.setJointMotorControlArray(self.body, self.arm, p.TORQUE_CONTROL, forces=self._tau.tolist(),
+        p.setJointMotorControlArray(self.body, self.arm, p.TORQUE_CONTROL, forces=self._forces,
                                     physicsClientId=self.client)
 
     def command_gripper(self, width: float, force: float | None = None) -> None:
@@ -63,8 +66,8 @@ class SimRobot:
                                     forces=[g.force if force is None else force] * n, physicsClientId=self.client)
 
     def state(self) -> tuple[np.ndarray, np.ndarray]:
-        states = p.getJointStates(self.body, self.arm, physicsClientId=self.client)
-        return np.array([s[0] for s in states]), np.array([s[1] for s in states])
+        q, dq, _, _ = zip(*p.getJointStates(self.body, self.arm, physicsClientId=self.client))
+        return np.array(q), np.array(dq)
 
     def gripper_width(self) -> float:
         return float(sum(s[0] for s in p.getJointStates(self.body, self.fingers, physicsClientId=self.client)))

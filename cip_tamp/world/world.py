@@ -130,13 +130,14 @@ class World:
     def step_physics(self, n: int = 1, controller: TorqueController | None = None) -> None:
         """``n`` physics steps, updating friction and catches; the arm gets ``controller(q, dq)`` torques
         recomputed every physics step (a torque loop faster than the control rate), else the last ones."""
+        robot, objects, client = self.robot, list(self.objects.values()), self.client
         for _ in range(n):
             if controller is not None:
-                self.robot.set_torques(controller(*self.robot.state()))
-            self.robot.apply_torques()
-            for obj in self.objects.values():
+                robot.set_torques(controller(*robot.state()))
+            robot.apply_torques()
+            for obj in objects:
                 obj.update_drives()
-            p.stepSimulation(physicsClientId=self.client)
+            p.stepSimulation(physicsClientId=client)
         self.time += n * self.dt
         for observer in self.observers:
             observer(self)
