@@ -124,18 +124,26 @@ def _ik_candidates(scene: PlanningScene, targets: Sequence[pin.SE3], q_seed: np.
     it; both on a budget of ``ik_seeded_iterations``, which a nearby solution needs far less than), then
     up to ``ik_attempts`` ranked ones per target from random restarts -- each stage only if
     nothing earlier was usable. Solutions within the joint-limit margin are skipped (IK clipped to the
-    shrunk box converges far less often than IK filtered afterwards)."""
+    shrunk box converges far less often than IK filtered afterwards). IK is deterministic, so a stage
+    repeating an earlier one's (start, settings, target) -- the home stage of a head from home --
+    reuses its answer instead of descending again (a failing descent costs its whole budget)."""
     margin, tried, best = profile.joint_limit_margin, [], None
     home = np.asarray(scene.robot.spec.home, dtype=float)
     single = IKConfig(restarts=1, solutions=1, seed=seed, max_iterations=profile.ik_seeded_iterations)
     stages = [(q_seed, single), (home, single),
               (q_seed, IKConfig(restarts=profile.ik_restarts, solutions=profile.ik_attempts, seed=seed + 1))]
+    answers: dict[tuple[bytes, IKConfig, int], list[IKSolution] | NoIKSolution] = {}
     for start, cfg in stages:
         for i, X_WT in enumerate(targets):
-            try:
-                solutions = solve_ik(scene.robot, X_WT, start, config=cfg)
-            except NoIKSolution as err:
-                best = err
+            key = (np.asarray(start, dtype=float).tobytes(), cfg, i)
+            if key not in answers:
+                try:
+                    answers[key] = solve_ik(scene.robot, X_WT, start, config=cfg)
+                except NoIKSolution as err:
+                    answers[key] = err
+            solutions = answers[key]
+            if isinstance(solutions, NoIKSolution):
+                best = solutions
                 continue
             for sol in solutions:
                 if within_margin(scene, sol.q, margin) and all(np.max(np.abs(sol.q - q)) > 1e-3 for q in tried):

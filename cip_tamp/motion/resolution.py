@@ -52,7 +52,18 @@ def motion_steps(q1: np.ndarray, q2: np.ndarray, radii: np.ndarray, max_motion: 
 @lru_cache(maxsize=1024)
 def bisection_order(n: int) -> np.ndarray:
     """Fractions k/n (k = 1..n): the end first, then midpoints coarse-to-fine (breadth first), so a
-    collision anywhere is found early. Cached (edges of similar length recur); read-only."""
+    collision anywhere is found early. Cached (edges of similar length recur); read-only.
+
+    Long edges are built one level of the bisection at a time with numpy (breadth-first order is
+    the order within a level, children (lo, mid) before (mid, hi)); short ones interval by interval,
+    where numpy's per-call cost would dominate. Both give the same array."""
+    order = _bisection_levels(n) if n >= 256 else _bisection_queue(n)
+    fractions = np.array(order, dtype=float) / n
+    fractions.flags.writeable = False
+    return fractions
+
+
+def _bisection_queue(n: int) -> list[int]:
     order, intervals = [n], deque([(0, n)])
     while intervals:
         lo, hi = intervals.popleft()
@@ -61,6 +72,17 @@ def bisection_order(n: int) -> np.ndarray:
         mid = (lo + hi) // 2
         order.append(mid)
         intervals.extend(((lo, mid), (mid, hi)))
-    fractions = np.array(order, dtype=float) / n
-    fractions.flags.writeable = False
-    return fractions
+    return order
+
+
+def _bisection_levels(n: int) -> np.ndarray:
+    order, lo, hi = [np.array([n])], np.array([0]), np.array([n])
+    while len(lo):
+        split = hi - lo >= 2
+        lo, hi = lo[split], hi[split]
+        mid = (lo + hi) // 2
+        order.append(mid)
+        children_lo, children_hi = np.empty(2 * len(mid), dtype=mid.dtype), np.empty(2 * len(mid), dtype=mid.dtype)
+        children_lo[0::2], children_lo[1::2], children_hi[0::2], children_hi[1::2] = lo, mid, mid, hi
+        lo, hi = children_lo, children_hi
+    return np.concatenate(order)
