@@ -9,8 +9,8 @@ and the handle's position relative to the TCP (3, m). Action: the 13-D impedance
 
 Reset (``options`` may pin ``scene_seed``): a scene drawn from the domain, parts named in
 ``Task.preset_open`` set open, then the start: at home with the hand open (``e2e``), or at a grasp on the
-handle chosen uniformly or by the initiation set (UCB while ``learn_initiation``, else its most
-probable grasp), with naive or ranked IK, reached by ``start_mode`` (see :mod:`cip_tamp.learning.head`)
+handle chosen uniformly or by the initiation set (UCB while ``learn_initiation``, else the grasp with
+the best smoothed success rate so far, see :func:`~cip_tamp.learning.grasps.most_successful`), with naive or ranked IK, reached by ``start_mode`` (see :mod:`cip_tamp.learning.head`)
 and closed. With ``learn_initiation`` each episode's β/B verdict is recorded in the initiation set.
 """
 
@@ -34,7 +34,14 @@ from cip_tamp.control import (
     load_control_config,
     opening,
 )
-from cip_tamp.learning.grasps import GraspCandidate, NoReachableGrasp, choose_reachable, object_grasps, reach
+from cip_tamp.learning.grasps import (
+    GraspCandidate,
+    NoReachableGrasp,
+    choose_reachable,
+    most_successful,
+    object_grasps,
+    reach,
+)
 from cip_tamp.learning.head import StartMode, move_to_grasp
 from cip_tamp.learning.rewards import RewardConfig, potential, reward
 from cip_tamp.learning.tasks import ABLATIONS, TASKS, ablation, task
@@ -143,9 +150,12 @@ class CipEnv(gym.Env):
         ps = self.planning_scene()
         X_WH = self.world.link_pose(self.scene_object.name, self.part.handle_link)
         allowed = frozenset({f"{self.scene_object.name}/{self.part.handle_link}"})
-        if self.ablation.ucb:
+        if self.ablation.ucb and self.learn_initiation:
             def choose(available: list[int]) -> int:
-                return self.initiation.select(available, evaluation=not self.learn_initiation)
+                return self.initiation.select(available)
+        elif self.ablation.ucb:
+            def choose(available: list[int]) -> int:
+                return most_successful(self.initiation.bandit.successes, self.initiation.bandit.tries, available)
         else:
             def choose(available: list[int]) -> int:
                 return available[int(self.np_random.integers(len(available)))]
@@ -205,12 +215,18 @@ class CipEnv(gym.Env):
 
 
 def register_envs() -> list[str]:
-    """Register every task × ablation under ``cip_tamp/<task>-<ablation>-v0``; returns the ids."""
+    """Register every task × ablation under ``cip_tamp/<task>-<ablation>-v0``; returns the ids.
+
+    Registered ``nondeterministic``: a seeded reset repeats exactly after the same history (the trainer
+    rebuilds the env at each checkpoint, so resumed runs match), but not after a reset into another
+    scene -- reloaded bodies get new PyBullet ids and the contact solver's state differs slightly.
+    """
     ids = []
     for t in TASKS:
         for a in ABLATIONS:
             eid = env_id(t, a)
             if eid not in gym.registry:
-                gym.register(eid, entry_point=CipEnv, kwargs={"task_name": t, "ablation_name": a})
+                gym.register(eid, entry_point=CipEnv, nondeterministic=True,
+                             kwargs={"task_name": t, "ablation_name": a})
             ids.append(eid)
     return ids

@@ -86,6 +86,16 @@ def reach(scene: PlanningScene, profile: PlannerProfile, X_WH: pin.SE3, allowed:
     return None
 
 
+def most_successful(successes: np.ndarray, tries: np.ndarray, available: list[int]) -> int:
+    """The arm with the best Laplace-smoothed success rate (s + 1) / (n + 2); ties to the most tried.
+
+    Why not the initiation classifier's ranking for evaluation: with tens of outcomes its logistic fit
+    over grasp features extrapolates -- it ranked a never-tried grasp first (0.42) over the one that had
+    succeeded 9 times -- and its features fold the two wrist rolls together."""
+    rate = (np.asarray(successes, float) + 1.0) / (np.asarray(tries, float) + 2.0)
+    return max(available, key=lambda i: (rate[i], tries[i], -i))
+
+
 def choose_reachable(choose: Callable[[list[int]], int], reachable: Callable[[int], GraspCandidate | None],
                      arms: int) -> GraspCandidate:
     """Ask ``choose`` (UCB, greedy or uniform) among the arms not yet found unreachable until one is.

@@ -33,6 +33,7 @@ class SweepArgs:
     seeds: int = 3  # seeds 0..n-1 per task × ablation
     episodes: int = 50  # training episodes per run
     eval_every: int = 10
+    eval_episodes: int = 10  # deterministic evaluation episodes per evaluation
     out: str = "runs/sweep"  # one folder per run, plus summary.csv and curves.png
     address: str = ""  # Ray cluster address ('auto', 'ray://host:10001'); empty: a local Ray
     parallel: int = 1  # runs at once on a local Ray (this machine: 1, its 2 cores are shared)
@@ -66,7 +67,7 @@ def plan(args: SweepArgs) -> list[TrainArgs]:
                 folder = run_folder(args, t, a, seed)
                 if not finished(folder, args.episodes):
                     todo.append(TrainArgs(task=t, ablation=a, episodes=args.episodes, seed=seed, out=str(folder),
-                                          eval_every=args.eval_every, resume=(folder / CHECKPOINT).exists(),
+                                          eval_every=args.eval_every, eval_episodes=args.eval_episodes, resume=(folder / CHECKPOINT).exists(),
                                           progress=False))
     return todo
 

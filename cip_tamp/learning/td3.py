@@ -11,7 +11,11 @@ with plain BC (``bc_only``) while the critic learns: a critic that has seen only
 rated the policy's own actions above the demonstrated ones almost everywhere (the filter kept 0-9 %),
 so BC switched off and the policy drifted from the demonstrations within a few episodes. Even after
 the warm-up the critic over-rated π (mean Q(s, π(s)) 3.9 vs Q(s, a_d) 2.0 on the demonstrations), so the
-RL term is weighted down (λ_RL, as Nair et al. did) to give the critic time to learn from the drift.
+RL term is weighted down (λ_RL, as Nair et al. did) -- which alone does nothing where the filter is off
+everywhere, since Adam rescales a lone gradient -- and a small unfiltered BC anchor (λ_A) stays on:
+where the filter drops BC, π then sits ≈ λ_RL/(2λ_A) action units from the demonstration instead of
+drifting (measured: with the filter alone, 0.8 evaluation success fell to 0.0 within 70 env steps).
+    L_π += λ_A · mean_demo ‖π(s_d) − a_d‖²
 """
 
 from __future__ import annotations
@@ -38,6 +42,7 @@ class TD3Config:
     noise_clip: float = 0.5
     policy_delay: int = 2
     rl_weight: float = 0.1  # λ_RL on the normalised Q term when there is BC (Nair et al.: 1e-3)
+    bc_anchor: float = 1.0  # weight of an unfiltered BC term that bounds the drift where the filter is off
     bc_weight: float = 10.0  # λ_BC; 0 switches BC off. Large: the RL term (≈1 per unit action) then
     # moves π only ≈ 1/(2λ) from a kept demo action while the critic is still poor
 
@@ -48,6 +53,7 @@ class TD3Config:
         require(self.policy_delay >= 1, "policy_delay", "expected at least 1")
         require(self.bc_weight >= 0.0, "bc_weight", "expected a non-negative weight")
         require(self.rl_weight > 0.0, "rl_weight", "expected a positive weight")
+        require(self.bc_anchor >= 0.0, "bc_anchor", "expected a non-negative weight")
 
 
 def mlp(sizes: list[int], out_activation: nn.Module | None = None) -> nn.Sequential:
@@ -153,6 +159,8 @@ class TD3:
                         else q_filter(self.critic(d_obs, d_action)[0], self.critic(d_obs, pi_demo)[0]))
             bc = bc_loss(pi_demo, d_action, mask)
             loss = loss + (1.0 if bc_only else cfg.bc_weight) * bc
+            if not bc_only and cfg.bc_anchor > 0:
+                loss = loss + cfg.bc_anchor * bc_loss(pi_demo, d_action, torch.ones_like(mask))
             stats = {"bc_loss": float(bc.detach()), "q_filter_kept": float(mask.mean())}
         self.actor_opt.zero_grad()
         loss.backward()
