@@ -1,0 +1,58 @@
+"""Curves and sweep bookkeeping from run folders (no simulator): mean ± s.e. over seeds, resumable plans."""
+
+from __future__ import annotations
+
+import csv
+import json
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from cip_tamp.cli.main import main
+from cip_tamp.errors import CipTampError
+from cip_tamp.learning.plot import load_curves, summary
+from cip_tamp.learning.sweep import SweepArgs, aggregate, plan, run_folder
+
+
+def fake_run(folder: Path, task: str, ablation: str, seed: int, success: list[float]) -> None:
+    folder.mkdir(parents=True)
+    (folder / "run.json").write_text(json.dumps({"task": task, "ablation": ablation, "seed": seed}))
+    with open(folder / "metrics.csv", "w", newline="") as f:
+        w = csv.DictWriter(f, fieldnames=["episode", "success_rate", "joint_limit_rate", "interventions", "wall_time"])
+        w.writeheader()
+        for i, s in enumerate(success):
+            w.writerow({"episode": 10 * (i + 1), "success_rate": s, "joint_limit_rate": 0.0, "interventions": 1.0,
+                        "wall_time": 1.0})
+
+
+def test_summary_is_mean_and_standard_error_over_seeds(tmp_path):
+    fake_run(tmp_path / "a0", "door", "cip", 0, [0.2, 0.6])
+    fake_run(tmp_path / "a1", "door", "cip", 1, [0.4, 1.0])
+    x, mean, se = summary(load_curves([tmp_path]), "success_rate")[("door", "cip")]
+    assert x.tolist() == [10, 20] and mean == pytest.approx([0.3, 0.8])
+    assert se == pytest.approx([np.std([0.2, 0.4], ddof=1) / np.sqrt(2), np.std([0.6, 1.0], ddof=1) / np.sqrt(2)])
+
+
+def test_plot_command_writes_an_image(tmp_path):
+    fake_run(tmp_path / "r" / "door-cip-0", "door", "cip", 0, [0.5, 1.0])
+    fake_run(tmp_path / "r" / "door-e2e-0", "door", "e2e", 0, [0.0, 0.1])
+    assert main(["plot", str(tmp_path / "r"), "--out", str(tmp_path / "c.png")]) == 0
+    assert (tmp_path / "c.png").stat().st_size > 1000
+
+
+def test_no_runs_is_a_one_line_error(tmp_path):
+    with pytest.raises(CipTampError, match="no runs"):
+        load_curves([tmp_path])
+
+
+def test_sweep_skips_finished_runs_and_resumes_started_ones(tmp_path):
+    args = SweepArgs(tasks=("door",), ablations=("cip", "e2e"), seeds=2, episodes=20, out=str(tmp_path))
+    fake_run(run_folder(args, "door", "cip", 0), "door", "cip", 0, [0.5, 0.9])  # reached 20: finished
+    started = run_folder(args, "door", "e2e", 1)
+    fake_run(started, "door", "e2e", 1, [0.0])
+    (started / "checkpoint.pt").write_bytes(b"")
+    todo = {Path(a.out).name: a.resume for a in plan(args)}
+    assert todo == {"door-cip-1": False, "door-e2e-0": False, "door-e2e-1": True}
+    text = aggregate(args).read_text()
+    assert "door,cip,1,20,0.900 ± 0.000" in text and (tmp_path / "curves.png").exists()
