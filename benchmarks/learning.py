@@ -19,6 +19,7 @@ def _env_figures(task: str, ablation: str, episodes: int) -> dict:
     rng = np.random.default_rng(0)
     reset_s, step_s, steps = 0.0, 0.0, 0
     try:
+        env.reset(seed=episodes)  # the first reset builds the planning scene's self-collision table (cached)
         for ep in range(episodes):
             t0 = time.perf_counter()
             env.reset(seed=ep)
