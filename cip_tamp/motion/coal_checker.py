@@ -63,6 +63,8 @@ class CoalChecker:
         self._single = pin.BroadPhaseManager_DynamicAABBTreeCollisionManager(self.model, self.gmodel, self._single_data)
         self._q_base = robot.full_q(np.asarray(robot.spec.home))
         self.checks = 0
+        self._names = [go.name for go in self.gmodel.geometryObjects]  # fixed once built
+        self._pair_names = [(self._names[cp.first], self._names[cp.second]) for cp in self.gmodel.collisionPairs]
 
     def _full(self, Q: np.ndarray) -> np.ndarray:
         """Arm rows (n, dof) → pinocchio columns (nq, n), the layout the pool expects."""
@@ -84,9 +86,7 @@ class CoalChecker:
 
     def colliding_pairs(self, q: np.ndarray) -> list[tuple[str, str]]:
         pin.computeCollisions(self.model, self.data, self.gmodel, self.gdata, self._full(q[None, :])[:, 0], False)
-        names = [go.name for go in self.gmodel.geometryObjects]
-        return [(names[cp.first], names[cp.second]) for cp, res in zip(self.gmodel.collisionPairs, self.gdata.collisionResults)
-                if res.isCollision()]
+        return [names for names, res in zip(self._pair_names, self.gdata.collisionResults) if res.isCollision()]
 
     def set_obstacle_poses(self, poses: Mapping[str, pin.SE3]) -> None:
         ids = [self._obstacle_ids[name] for name in poses]

@@ -61,12 +61,22 @@ def _vector(state, dof: int) -> np.ndarray:
 
 
 class _MotionValidator(ob.MotionValidator):
+    """Edges checked by :func:`motion_is_free`, each answer kept for the query: the simplifier asks
+    again about edges it has tried (about half its calls on the benchmark), and the scene does not
+    change while one query is planned."""
+
     def __init__(self, si: ob.SpaceInformation, scene: PlanningScene) -> None:
         super().__init__(si)
         self._scene, self._dof = scene, scene.robot.spec.dof
+        self._answers: dict[tuple[bytes, bytes], bool] = {}
 
     def checkMotion(self, s1, s2) -> bool:
-        return motion_is_free(self._scene, _vector(s1, self._dof), _vector(s2, self._dof))
+        q1, q2 = _vector(s1, self._dof), _vector(s2, self._dof)
+        key = (q1.tobytes(), q2.tobytes())
+        free = self._answers.get(key)
+        if free is None:
+            free = self._answers[key] = motion_is_free(self._scene, q1, q2)
+        return free
 
 
 def _planner(profile: PlannerProfile, si: ob.SpaceInformation):
