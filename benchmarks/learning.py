@@ -25,7 +25,7 @@ def _env_figures(task: str, ablation: str, episodes: int) -> dict:
             env.reset(seed=ep)
             reset_s += time.perf_counter() - t0
             t0 = time.perf_counter()
-            for _ in range(env.task.horizon):
+            for _ in range(env.horizon):
                 a = rng.uniform(-1, 1, len(ACTION_NAMES)) * 0.2
                 a[12] = 1.0  # keep holding: longer episodes
                 _, _, terminated, truncated, _ = env.step(a)

@@ -68,7 +68,7 @@ def test_the_expert_opens_the_door_from_most_grasps(door_env):
     for seed in range(3):
         door_env.reset(options={"scene_seed": seed})
         expert.reset()
-        for _ in range(door_env.task.horizon):
+        for _ in range(door_env.horizon):
             _, _, terminated, truncated, info = door_env.step(expert())
             if terminated or truncated:
                 break

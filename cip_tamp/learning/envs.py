@@ -5,7 +5,8 @@ robot base frame) and orientation (6: the first two columns of R), gripper width
 taxels (2 × 3, N/40), the part's fraction of travel (1; 0 closed, 1 open) and its joint velocity (1),
 and the handle's position relative to the TCP (3, m). Action: the 13-D impedance action of
 :mod:`cip_tamp.control.action` in [−1, 1]. Control at 20 Hz; an episode ends on β (success), on B
-(joint limit, contact lost, stuck -- terminated) or after ``Task.horizon`` steps (truncated, 5 s).
+(joint limit, contact lost, stuck -- terminated) or after ``Task.horizon`` steps (truncated, 5 s; twice
+that from home, where the arm must reach and grasp first).
 
 Reset (``options`` may pin ``scene_seed``): a scene drawn from the domain, parts named in
 ``Task.preset_open`` set open, then the start: at home with the hand open (``e2e``), or at a grasp on the
@@ -58,6 +59,7 @@ ACTION_NAMES: tuple[str, ...] = ("dx", "dy", "dz", "rx", "ry", "rz", "kpx", "kpy
                                  "gripper")
 CLOSE_STEPS = 8  # control steps holding still while Γ closes on the handle
 PRESET_FRACTION = 0.9  # where preset-open parts are put (above the 'open' predicate's 0.8)
+HOME_HORIZON_FACTOR = 2  # a start at home must also reach and grasp: twice the steps (the expert needs ~55)
 SCENE_DRAWS = 20  # scene draws tried before giving up on finding a reachable grasp
 PUSHING = 0.05  # |Δp| action entries above this count as pushing for B's stuck test
 
@@ -82,8 +84,9 @@ class CipEnv(gym.Env):
         self.profile = load_profile("default")
         self.initiation = GraspInitiationSet(object_grasps(self._handle_link()))
         home = self.ablation.start == "home"
-        never = self.task.horizon + 1  # e2e holds nothing at first: no contact-lost or stuck test
-        self.failure = FailureConfig(timeout_steps=self.task.horizon,
+        self.horizon = HOME_HORIZON_FACTOR * self.task.horizon if home else self.task.horizon
+        never = self.horizon + 1  # e2e holds nothing at first: no contact-lost or stuck test
+        self.failure = FailureConfig(timeout_steps=self.horizon,
                                      contact_lost_steps=never if home else FailureConfig.contact_lost_steps,
                                      stuck_steps=never if home else FailureConfig.stuck_steps)
         self.observation_space = gym.spaces.Box(-np.inf, np.inf, (len(OBSERVATION_NAMES),), np.float32)

@@ -15,11 +15,13 @@ import pinocchio as pin
 
 from cip_tamp.control import encode_action
 from cip_tamp.learning.envs import CLOSE_STEPS, CipEnv
-from cip_tamp.learning.grasps import candidate_params, choose_reachable, reach
+from cip_tamp.learning.grasps import NoReachableGrasp, candidate_params, reach
 
 LEAD = 0.04  # m the handle target runs ahead along its path
 STIFFNESS = (250.0, 150.0)  # position, rotation (1/s²)
-REACHED = 0.01  # m: a waypoint counts as reached
+REACHED = 0.004  # m: the pre-grasp and grasp count as reached
+PASSED = 0.03  # m: an intermediate waypoint counts as passed
+JOINT_STEP = 0.25  # rad between the waypoints of the move to the pre-grasp
 
 
 class ArticulationExpert:
@@ -39,10 +41,17 @@ class ArticulationExpert:
         X_WH = self._handle_pose()
         allowed = frozenset({f"{env.scene_object.name}/{env.part.handle_link}"})
         ps = env.planning_scene()
-        grasp = choose_reachable(lambda available: available[0],
-                                 lambda i: reach(ps, env.profile, X_WH, allowed, True, 0, i), len(candidate_params()))
-        back = env.profile.approach.pre_grasp_distance * np.asarray(env.profile.approach.approach_axis)
-        self.waypoints = [grasp.X_WG * pin.SE3(np.eye(3), -back), grasp.X_WG]
+        found = [reach(ps, env.profile, X_WH, allowed, True, 0, i) for i in range(len(candidate_params()))]
+        found = [g for g in found if g is not None]
+        if not found:
+            raise NoReachableGrasp("the expert found no reachable grasp from home")
+        grasp = max(found, key=lambda g: env.loop.model.manipulability(g.q))
+        # TCP waypoints along the joint-space line to the pre-grasp: a straight Cartesian move from home
+        # turns the hand through ~90 deg and ran a wrist joint into its limit
+        q0, model = env.world.arm_state()[0], env.loop.model
+        n = max(1, int(np.ceil(np.max(np.abs(grasp.q_pregrasp - q0)) / JOINT_STEP)))
+        self.waypoints = [model.forward_kinematics(q0 + k / n * (grasp.q_pregrasp - q0)) for k in range(1, n + 1)]
+        self.waypoints.append(grasp.X_WG)
 
     def _handle_pose(self, joint: float | None = None) -> pin.SE3:
         env = self.env
@@ -63,7 +72,8 @@ class ArticulationExpert:
         if self.X_HT is None:
             if self.waypoints:
                 target = self.waypoints[0]
-                if np.linalg.norm(target.translation - X_WT.translation) < REACHED:
+                if np.linalg.norm(target.translation - X_WT.translation) < (REACHED if len(self.waypoints) <= 2
+                                                                             else PASSED):
                     self.waypoints.pop(0)
                 return encode_action(X_WT, target, kp, kr, -1.0)
             self.closing += 1
