@@ -30,6 +30,7 @@ from cip_tamp.control import (
     Evidence,
     FailureConfig,
     Reason,
+    SafetyCounters,
     SuccessConfig,
     Termination,
     load_control_config,
@@ -47,6 +48,7 @@ from cip_tamp.learning.head import StartMode, move_to_grasp
 from cip_tamp.learning.rewards import RewardConfig, potential, reward
 from cip_tamp.learning.tasks import ABLATIONS, TASKS, ablation, task
 from cip_tamp.motion import PlanningScene, load_profile
+from cip_tamp.scene import Link
 from cip_tamp.world import World
 
 OBSERVATION_NAMES: tuple[str, ...] = (
@@ -102,7 +104,7 @@ class CipEnv(gym.Env):
                                        SuccessConfig(self.part.name, self.task.success_fraction * travel),
                                        self.failure)
 
-    def _handle_link(self):
+    def _handle_link(self) -> Link:
         obj, part = self.world.scene.part(self.task.part)
         return obj.articulation.link(part.handle_link)
 
@@ -170,7 +172,7 @@ class CipEnv(gym.Env):
         hold[12] = 1.0
         for _ in range(CLOSE_STEPS):
             self.loop.step(hold)
-        self.loop.safety.counters = type(self.loop.safety.counters)()
+        self.loop.safety.counters = SafetyCounters()  # count the policy's interventions only
 
     def step(self, action: np.ndarray) -> tuple[np.ndarray, float, bool, bool, dict]:
         action = np.asarray(action, dtype=float)

@@ -27,6 +27,7 @@ from cip_tamp.cip.initiation import GraspInitiationSet
 from cip_tamp.learning.checkpoint import load_checkpoint, save_checkpoint
 from cip_tamp.learning.envs import ACTION_NAMES, OBSERVATION_NAMES, CipEnv
 from cip_tamp.learning.experts import ArticulationExpert
+from cip_tamp.learning.grasps import NoReachableGrasp
 from cip_tamp.learning.head import StartMode
 from cip_tamp.learning.replay import ReplayBuffer
 from cip_tamp.learning.rewards import RewardConfig
@@ -189,8 +190,11 @@ class Trainer:
         while self.state.demos < self.ablation.demos and tries < 3 * self.ablation.demos:
             steps: list[tuple] = []
             obs, _ = env.reset(seed=episode_seed(self.args.seed, -1 - tries))
-            expert.reset()
             tries += 1
+            try:
+                expert.reset()
+            except NoReachableGrasp:  # from home, nothing the expert can reach in this scene
+                continue
             while True:
                 a = expert(obs)
                 executed = np.clip(a + self.rng.normal(0.0, self.args.demo_noise, a.shape), -1.0, 1.0)
