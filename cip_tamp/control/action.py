@@ -60,16 +60,16 @@ def _checked(action: np.ndarray) -> np.ndarray:
     a = np.asarray(action, dtype=float)
     if a.shape != (ACTION_DIM,):
         raise ActionError(f"expected an action of shape ({ACTION_DIM},), got {a.shape}")
-    if not np.all(np.isfinite(a)):
+    if not np.isfinite(a).all():
         raise ActionError(f"action has non-finite entries at {np.flatnonzero(~np.isfinite(a)).tolist()}")
-    return np.clip(a, -1.0, 1.0)
+    return np.minimum(np.maximum(a, -1.0), 1.0)  # np.clip's values, without its dispatch overhead
 
 
 def decode_action(action: np.ndarray, X_WT: pin.SE3, config: ActionConfig = ActionConfig()) -> OSCTarget:
     """Map an action (clipped to [−1, 1]) at measured TCP pose ``X_WT`` to the target the OSC holds."""
     a = _checked(action)
     p_d = X_WT.translation + config.max_translation * a[0:3]
-    R_d = pin.exp3(config.max_rotation * a[3:6]) @ X_WT.rotation
+    R_d = np.dot(pin.exp3(config.max_rotation * a[3:6]), X_WT.rotation)
     stiffness = 0.5 * (a[6:12] + 1.0) * config.max_stiffness
     return OSCTarget(pin.SE3(R_d, p_d), stiffness, float(a[12]))
 

@@ -77,9 +77,7 @@ class OSCLaw:
         lam_inv = dot(dot(J, dyn.Minv), JT)
         lam_inv += self._regularisation  # + 0.0 off the diagonal: exact
         X = dyn.X_WT
-        error = np.empty(6)
-        np.subtract(self._p_d, X.translation, out=error[:3])
-        error[3:] = pin.log3(dot(self._R_d, X.rotation.T))
+        error = np.concatenate((self._p_d - X.translation, pin.log3(dot(self._R_d, X.rotation.T))))
         acc = self._k * error - self._kd * dyn.twist
         # Λ⁻¹ with its off-diagonal blocks zeroed is blockdiag(Λₚ⁻¹, Λ_R⁻¹); Cholesky solves (LAPACK
         # directly: numpy's inv costs 4× as much per call at this size, which is all that matters here).

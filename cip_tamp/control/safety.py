@@ -82,6 +82,7 @@ class SafetyEnvelope:
         self.upper = np.array(spec.limits.upper)
         self.torque_limit = np.array(spec.limits.torque)
         self.max_torque_step = config.torque_rate_limit * dt
+        self._stiffness_cap = np.repeat(config.max_stiffness, 3)
         self.counters = SafetyCounters()
         self._lower, self._upper = self.lower.tolist(), self.upper.tolist()
         self._torque_limit = self.torque_limit.tolist()
@@ -100,8 +101,8 @@ class SafetyEnvelope:
         """Apply the stiffness caps to a new target (once per control step)."""
         if not self.config.enabled:
             return target
-        cap = np.repeat(self.config.max_stiffness, 3)
-        if np.any(target.stiffness > cap):
+        cap = self._stiffness_cap
+        if (target.stiffness > cap).any():
             self.counters.stiffness_capped += 1
             return target._replace(stiffness=np.minimum(target.stiffness, cap))
         return target
@@ -117,8 +118,13 @@ class SafetyEnvelope:
             else:  # the usual case: only the torque and rate limits act, and _scan has scaled the task
                 self._latched[:] = False
                 self.counters.task_scaled += int(alpha < 1.0)
-                tau = np.array([_clamp(b + alpha * e, t) for b, e, t in
-                                zip(command.bias.tolist(), command.task.tolist(), self._torque_limit)])
+                tau = [b + alpha * e for b, e in zip(command.bias.tolist(), command.task.tolist())]
+                for j, t in enumerate(self._torque_limit):  # np.clip's values, without the builtin calls
+                    if tau[j] < -t:
+                        tau[j] = -t
+                    elif tau[j] > t:
+                        tau[j] = t
+                tau = np.array(tau)
         self._last = tau
         return tau
 
@@ -143,7 +149,9 @@ class SafetyEnvelope:
                 a, d = 1.0, to_lower
             else:
                 a, d = -1.0, to_upper
-            closing = max(-a * dq, 0.0)
+            closing = -a * dq
+            if closing < 0.0:  # noqa: PLR1730 -- max(): a builtin call per joint per step, measurably slower
+                closing = 0.0
             # Judge the zones on the distance left after braking at half the joint's torque, so a
             # fast joint is caught while it can still stop.
             judged = d - closing * closing * m / t
@@ -154,13 +162,17 @@ class SafetyEnvelope:
             latched.append((was or judged < sigma2) and is_near)
             # the torque limit and the rate limit around the last torque: [max(-t, x - step), min(t, x + step)]
             if e > 0.0:
-                high = min(t, x + step)
+                high = x + step
+                if t < high:  # noqa: PLR1730 -- min(t, x + step), without the call
+                    high = t
                 if b + s * e > high:
                     s = (high - b) / e
                     if not s > 0.0:
                         s = 0.0
             elif e < 0.0:
-                low = max(-t, x - step)
+                low = x - step
+                if low < -t:  # noqa: PLR1730 -- max(-t, x - step), without the call
+                    low = -t
                 if b + s * e < low:
                     s = (low - b) / e
                     if not s > 0.0:
