@@ -1,0 +1,124 @@
+# cip-tamp skill 'open_drawer' v1; written by save_skill -- hashes must match.
+name: open_drawer
+version: 1
+object_type: drawer
+pddl:
+  parameters:
+    o: drawer
+  precondition:
+  - (not (open ?o))
+  add:
+  - (open ?o)
+  delete:
+  - (closed ?o)
+success:
+  object: o
+  joint:
+    at_least: 0.8
+    at_most: null
+observation:
+  dim: 35
+  names:
+  - q0
+  - q1
+  - q2
+  - q3
+  - q4
+  - q5
+  - q6
+  - dq0
+  - dq1
+  - dq2
+  - dq3
+  - dq4
+  - dq5
+  - dq6
+  - tcp_x
+  - tcp_y
+  - tcp_z
+  - tcp_r00
+  - tcp_r10
+  - tcp_r20
+  - tcp_r01
+  - tcp_r11
+  - tcp_r21
+  - gripper_width
+  - taxel_l0
+  - taxel_l1
+  - taxel_l2
+  - taxel_r0
+  - taxel_r1
+  - taxel_r2
+  - part_fraction
+  - part_velocity
+  - handle_dx
+  - handle_dy
+  - handle_dz
+action:
+  dim: 13
+  names:
+  - dx
+  - dy
+  - dz
+  - rx
+  - ry
+  - rz
+  - kpx
+  - kpy
+  - kpz
+  - krx
+  - kry
+  - krz
+  - gripper
+description: open_drawer learned with TD3 (cip_bc) on the 'drawer' domain
+components:
+  policy:
+    kind: mlp
+    hidden:
+    - 256
+    - 256
+    activation: relu
+    output: tanh
+  environment:
+    task: drawer
+    domain: drawer
+    part: drawer1
+    control_hz: 20
+    horizon: 100
+    ablation: cip_bc
+  initiation:
+    kind: grasp_initiation_set
+    candidates: handle frame, roll x tilt
+  training:
+    ablation: cip_bc
+    episodes: 50
+    seed: 0
+    env_steps: 1348
+    demonstrations: 10
+    eval_success_rate: 1.0
+    wall_time_s: 233.29
+files:
+  policy:
+    path: policy.safetensors
+    sha256: 34be0389002c6b07ed9b8a407f0ce67a8cc0506beb641f656eef919c55f67b8f
+    tensors:
+      net.0.weight:
+      - 256
+      - 35
+      net.0.bias:
+      - 256
+      net.2.weight:
+      - 256
+      - 256
+      net.2.bias:
+      - 256
+      net.4.weight:
+      - 13
+      - 256
+      net.4.bias:
+      - 13
+  initiation:
+    path: initiation.json
+    sha256: fe0cd4dfe29c8c182a09fb75a4d65c5d12b7ed41c22b9f87f97f2c4e8c515764
+    tensors: {}
+format: 1
