@@ -16,7 +16,8 @@ import timeit
 
 import numpy as np
 
-from cip_tamp.control import ControlLoop, decode_action, osc_torque
+from cip_tamp.control import ControlLoop, decode_action
+from cip_tamp.control.osc import OSCLaw
 from cip_tamp.world import World
 
 
@@ -42,8 +43,8 @@ def _osc_us(n: int) -> float:
         loop = ControlLoop(world)
         q, _ = world.arm_state()
         dyn = loop.dynamics.at(q, np.full(7, 0.1))
-        target = decode_action(np.full(13, 0.3), dyn.X_WT)
-        return min(timeit.repeat(lambda: osc_torque(dyn, target), number=n, repeat=5)) / n * 1e6
+        law = OSCLaw(loop.config.osc, decode_action(np.full(13, 0.3), dyn.X_WT))  # as the loop holds it
+        return min(timeit.repeat(lambda: law(dyn), number=n, repeat=5)) / n * 1e6
 
 
 def _robosuite_rate(steps: int) -> tuple[float | None, str | None]:
