@@ -5,8 +5,8 @@ action, then per physics substep (12 at 240 Hz) joint read, pinocchio dynamics, 
 command and physics, then every non-camera sensor (proprioception, tactile, object joints). The
 actions are seeded random ones at a third of full scale (a policy's typical size), with σ on.
 ``robosuite_steps_per_s``: robosuite's Door (Panda, OSC_POSE, 20 Hz, no rendering) ``env.step``s
-per second -- the same unit -- measured in the same run when robosuite is installed (the ``bench``
-extra), else null with the reason.
+per second -- the same unit and protocol (best of 3 timed runs after a warm-up) -- measured in the
+same run when robosuite is installed (see ``benchmarks/README.md``), else null with the reason.
 """
 
 from __future__ import annotations
@@ -47,18 +47,20 @@ def _osc_us(n: int) -> float:
         return min(timeit.repeat(lambda: law(dyn), number=n, repeat=5)) / n * 1e6
 
 
-def _robosuite_rate(steps: int) -> tuple[float | None, str | None]:
+def _robosuite_rate(steps: int, repeats: int) -> tuple[float | None, str | None]:
+    """Best of ``repeats`` timed runs of ``steps`` env steps, as for our loop (same protocol both sides)."""
     try:
         import robosuite
         from robosuite.controllers import load_composite_controller_config
     except ImportError as err:
-        return None, f"robosuite is not installed ({err}); pip install robosuite==1.5.2 mujoco==3.3.7"
+        return None, (f"robosuite is not installed ({err}); see benchmarks/README.md "
+                      "(pip install mujoco==3.3.7, then pip install --no-deps robosuite==1.5.2)")
     try:
         env = robosuite.make(
             "Door", robots="Panda", controller_configs=load_composite_controller_config(controller="BASIC",
                                                                                       robot="Panda"),
             has_renderer=False, has_offscreen_renderer=False, use_camera_obs=False, control_freq=20,
-            horizon=10 * steps,
+            horizon=10 * steps * repeats,
         )
     except Exception as err:  # noqa: BLE001 -- many failure modes (mujoco version, assets): report them
         return None, f"robosuite could not build Door: {type(err).__name__}: {err}"
@@ -68,18 +70,21 @@ def _robosuite_rate(steps: int) -> tuple[float | None, str | None]:
         rng = np.random.default_rng(0)
         for _ in range(10):  # warm-up (numba compiles on first use)
             env.step(rng.uniform(low, high) / 3)
-        start = time.perf_counter()
-        for _ in range(steps):
-            env.step(rng.uniform(low, high) / 3)
-        return steps / (time.perf_counter() - start), None
+        best = 0.0
+        for _ in range(repeats):
+            start = time.perf_counter()
+            for _ in range(steps):
+                env.step(rng.uniform(low, high) / 3)
+            best = max(best, steps / (time.perf_counter() - start))
+        return best, None
     finally:
         env.close()
 
 
 def run(quick: bool = False) -> dict:
-    steps, repeats, rs_steps = (100, 2, 100) if quick else (600, 3, 500)
+    steps, repeats = (100, 2) if quick else (600, 3)
     ours, substeps = _loop_rate(steps, repeats)
-    theirs, reason = _robosuite_rate(rs_steps)
+    theirs, reason = _robosuite_rate(steps, repeats)
     return {
         "control_steps_per_s": round(ours, 1),
         "physics_substeps_per_s": round(ours * substeps),
