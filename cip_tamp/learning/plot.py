@@ -72,11 +72,11 @@ def plot_curves(curves: Curves, out: Path) -> Path:
             ax.grid(alpha=0.3)
             if row == 0:
                 ax.set_title(t)
+                ax.legend(fontsize=6, loc="lower right")
             if row == 1:
                 ax.set_xlabel("training episodes")
             if col == 0:
                 ax.set_ylabel(label)
-    axes[0][-1].legend(fontsize=7, loc="lower right")
     fig.tight_layout()
     out.parent.mkdir(parents=True, exist_ok=True)
     fig.savefig(out, dpi=120)
