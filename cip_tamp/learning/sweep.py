@@ -91,10 +91,11 @@ def run_sweep(args: SweepArgs) -> Path:
             remote = ray.remote(num_cpus=1)(_train_remote)
             pending = [remote.remote(a) for a in todo]
             with tqdm(total=len(todo), desc="sweep", unit="run") as bar:
-                while pending:
-                    done, pending = ray.wait(pending, num_returns=1)
-                    bar.set_postfix(last=Path(ray.get(done[0])).name)
-                    bar.update(1)
+                while pending:  # a timeout, so Ctrl-C is seen between runs' completions
+                    done, pending = ray.wait(pending, num_returns=1, timeout=1.0)
+                    for ref in done:
+                        bar.set_postfix(last=Path(ray.get(ref)).name)
+                        bar.update(1)
         finally:
             ray.shutdown()
     return aggregate(args)

@@ -57,7 +57,7 @@ class TrainArgs:
     eval_start: StartMode = "head"  # evaluation reaches the grasp by executing the head
     train_start: StartMode = "teleport"  # training teleports to the same grasp (faster)
     checkpoint_every: int = 5  # episodes between checkpoints (and env rebuilds)
-    learning_starts: int = 1000  # env steps of uniform random actions before learning (0 with demos)
+    learning_starts: int = 200  # env steps of uniform random actions before learning (0 with demos)
     pretrain_updates: int = 1000  # critic + plain-BC updates on the demonstrations before the first episode
     bc_warmup_steps: int = 500  # env steps with plain BC (no RL term, no Q-filter) while the critic learns
     demo_noise: float = 0.1  # σ of the noise executed on top of the expert's action (the clean one is cloned)
