@@ -14,18 +14,29 @@ from __future__ import annotations
 import time
 from collections.abc import Callable
 from dataclasses import dataclass
+from typing import NamedTuple
 
 import numpy as np
 import pinocchio as pin
 
 from cip_tamp.cip.grasp_search import find_grasps
-from cip_tamp.cip.grasps import feature_matrix
 from cip_tamp.cip.initiation import GraspInitiationSet
 from cip_tamp.cip.interface import CIP
+from cip_tamp.cip.reachability import ReachableGrasp, reachable_grasps
 from cip_tamp.cip.runner import PolicyPhase, run_policy
 from cip_tamp.control import ControlLoop, FailureConfig, encode_action
 from cip_tamp.errors import CipTampError
-from cip_tamp.motion import MotionPlanningError, PlanningScene, TailPlan, load_profile, plan_head, plan_tail
+from cip_tamp.learning.grasps import most_successful
+from cip_tamp.motion import (
+    HeadPlan,
+    MotionPlanningError,
+    PlanningScene,
+    TailPlan,
+    load_profile,
+    plan_head,
+    plan_tail,
+    time_parameterize,
+)
 from cip_tamp.motion.execute import ExecutionReport, execute, execute_head, open_gripper
 from cip_tamp.pddl import And, Formula, Not
 from cip_tamp.schema import require
@@ -54,6 +65,17 @@ class ExecutorConfig:
         require(self.max_grasps >= 1, "max_grasps", "expected at least 1")
         require(self.max_replans >= 0, "max_replans", "expected 0 or more")
         require(self.close_steps >= 1, "close_steps", "expected at least 1")
+
+
+class Candidate(NamedTuple):
+    grasp: ReachableGrasp
+    key: tuple  # identifies the grasp across re-perceptions (so a fallback never retries it)
+    score: float  # smoothed success rate of a skill's own grasp, or the reachability score
+
+
+def _rounded(features: np.ndarray) -> tuple:
+    """A perceived grasp's identity: its object-frame features at 1 cm / 0.1 resolution."""
+    return tuple(np.round(np.asarray(features) / np.r_[np.full(3, 0.01), np.full(6, 0.1), 0.01]).astype(int))
 
 
 class SkillNotExecutable(CipTampError):
@@ -114,10 +136,8 @@ class Executor:
         obj, pt = self.world.scene.part(part)
         allowed = frozenset({f"{obj.name}/{pt.handle_link}"})
         t0 = time.perf_counter()
-        self._sync()
-        q_now, _ = self.world.arm_state()
         try:
-            head = plan_head(self.planning_scene, q_now, grasp.X_WG, self.profile, allowed, seed)
+            head = self._plan_head(grasp.X_WG, allowed, seed)
         except MotionPlanningError as err:
             attempt.reason, attempt.detail = "no_head_plan", str(err)
             attempt.planning_s = time.perf_counter() - t0
@@ -125,6 +145,7 @@ class Executor:
         attempt.planning_s = time.perf_counter() - t0
         t1 = time.perf_counter()
         self._record(execute_head(self.loop, head))
+        self._last_tail = None  # the arm has left where that tail's retreat ended
         attempt.phase = "grasp"
         close = np.zeros(13)
         close[12] = 1.0
@@ -143,6 +164,23 @@ class Executor:
         self._retreat(allowed, seed)
         attempt.execution_s = time.perf_counter() - t1
         return attempt
+
+    def _plan_head(self, X_WG: pin.SE3, allowed: frozenset[str], seed: int) -> HeadPlan:
+        """The head from where the last retreat ended (stitched: one transit from release to pre-grasp);
+        if no such plan exists, the tail's transit home is executed and the head planned from home."""
+        self._sync()
+        q_now, _ = self.world.arm_state()
+        start = q_now
+        if self._last_tail is not None:  # plan from the retreat's planned end; the tracker is within mm of it
+            q_end = self._last_tail.retreat.waypoints[-1]
+            start = q_end if np.max(np.abs(q_now - q_end)) < 0.05 else q_now
+        try:
+            return plan_head(self.planning_scene, start, X_WG, self.profile, allowed, seed)
+        except MotionPlanningError:
+            if not self._go_home(seed):
+                raise
+        self._sync()
+        return plan_head(self.planning_scene, self.world.arm_state()[0], X_WG, self.profile, allowed, seed)
 
     def _retreat(self, allowed: frozenset[str], seed: int) -> None:
         """The tail: open Γ and back off along the approach axis. The next skill's head plans on from
@@ -169,23 +207,41 @@ class Executor:
             X_WD = X_WT0 * pin.SE3(np.eye(3), -distance * k / steps * axis / np.linalg.norm(axis))
             self.loop.step(encode_action(self.world.proprioception().X_WT, X_WD, kp, kr, -1.0))
 
-    def _ranked_grasps(self, skill: CIP, part: str, tried: list[np.ndarray]) -> tuple[list, np.ndarray, dict]:
-        """Perceive ``part`` as it is now and rank its reachable grasps by I (reachability score without
-        one), leaving out grasps like those already ``tried`` (object-frame features within 1 cm / ~10°)."""
+    def _ranked_grasps(self, skill: CIP, part: str, tried: set[tuple]) -> tuple[list[Candidate], dict]:
+        """The reachable grasps on ``part`` as it is now, best first, without those already ``tried``.
+
+        A skill with a learned initiation set starts from its own candidates (stored in the handle's
+        frame, so they follow the part wherever it is now), ranked as its evaluation ranks them: by
+        smoothed success rate over the recorded outcomes. Without one -- or when none of its grasps is
+        reachable in this scene -- the part is perceived and its GPD-style candidates are ranked by the
+        reachability score (manipulability × joint limits).
+        """
         self._sync()
-        search = find_grasps(self.world, self.planning_scene, part)
-        features = feature_matrix([search.grasps[r.index] for r in search.reachable])
-        fresh = [i for i, f in enumerate(features)
-                 if all(np.linalg.norm(f[:3] - t[:3]) > 0.01 or np.linalg.norm(f[3:9] - t[3:9]) > 0.2 for t in tried)]
-        if not fresh:
-            return [], np.zeros(0), search.rejected
         initiation = _initiation(skill)
         if initiation is not None:
-            scores = initiation.probabilities(features[fresh])
-        else:
-            scores = np.array([search.reachable[i].score for i in fresh])
-        order = np.argsort(-scores, kind="stable")
-        return [(search.reachable[fresh[i]], features[fresh[i]]) for i in order], scores[order], search.rejected
+            obj, pt = self.world.scene.part(part)
+            X_WO = self.world.link_pose(obj.name, pt.handle_link)
+            home = np.asarray(self.world.robot.spec.home, dtype=float)  # the head finds its own IK branch
+            reach = reachable_grasps(self.planning_scene, initiation.grasps, X_WO, q_start=home)
+            by_index = {r.index: r for r in reach.reachable if ("skill", r.index) not in tried}
+            tries = np.zeros(len(initiation.grasps))
+            wins = np.zeros(len(initiation.grasps))
+            for o in initiation.outcomes:
+                tries[o.grasp] += 1
+                wins[o.grasp] += o.success
+            ranked, left = [], list(by_index)
+            while left:
+                best = most_successful(wins, tries, left)
+                left.remove(best)
+                ranked.append(Candidate(by_index[best], ("skill", best), (wins[best] + 1) / (tries[best] + 2)))
+            if ranked or any(key[0] == "skill" for key in tried):
+                return ranked, reach.rejected
+            # None of the skill's own grasps is reachable here: perceive new ones (π has not seen them).
+        search = find_grasps(self.world, self.planning_scene, part)
+        ranked = [Candidate(r, ("perceived", _rounded(search.grasps[r.index].features())), r.score)
+                  for r in search.reachable]
+        ranked = [c for c in ranked if c.key not in tried]
+        return sorted(ranked, key=lambda c: -c.score), search.rejected
 
     def execute_step(self, step: PlanStep, seed: int) -> StepReport:
         """Up to ``max_grasps`` attempts; each re-perceives the part first (a failed attempt may have
@@ -193,10 +249,10 @@ class Executor:
         report = StepReport(str(step))
         skill = _bound(self.library.get(step.skill))
         part = step.binding[skill.spec.success.object]
-        tried: list[np.ndarray] = []
+        tried: set[tuple] = set()
         for k in range(self.config.max_grasps):
             t0 = time.perf_counter()
-            ranked, scores, rejected = self._ranked_grasps(skill, part, tried)
+            ranked, rejected = self._ranked_grasps(skill, part, tried)
             report.planning_s += time.perf_counter() - t0
             if k == 0:
                 report.candidates = len(ranked)
@@ -205,9 +261,9 @@ class Executor:
                     report.failure_reason = "no_reachable_grasp"
                     report.detail = f"no reachable grasp on {part}'s handle (filters: {rejected})"
                 break
-            grasp, features = ranked[0]
-            tried.append(features)
-            attempt = self._attempt(skill, part, grasp, float(scores[0]), seed + k)
+            best = ranked[0]
+            tried.add(best.key)
+            attempt = self._attempt(skill, part, best.grasp, float(best.score), seed + k)
             report.attempts.append(attempt)
             report.planning_s += attempt.planning_s
             report.execution_s += attempt.execution_s
@@ -242,6 +298,7 @@ class Executor:
         tail planned) a fresh tail is planned from wherever the arm is. Returns whether it got home."""
         if self._last_tail is None:
             self._sync()
+            self._step_clear()
             try:
                 self._last_tail = plan_tail(self.planning_scene, self.world.arm_state()[0], self.profile, seed=seed)
             except MotionPlanningError:
@@ -250,6 +307,22 @@ class Executor:
         self._record([execute(self.loop, self._last_tail.transit, "transit")])
         self._last_tail = None
         return True
+
+    def _step_clear(self, step: float = 0.1, tries: int = 20) -> None:
+        """If the planning scene calls the arm's configuration colliding (a contact phase can end with
+        the wrist folded against itself or the hand on the door), move it towards home in joint-space
+        steps of ``step`` rad under joint impedance until the planner accepts it as a start."""
+        home = np.asarray(self.world.robot.spec.home, dtype=float)
+        for _ in range(tries):
+            q, _ = self.world.arm_state()
+            if self.planning_scene.is_free(q):
+                return
+            delta = home - q
+            q_next = q + delta * min(1.0, step / max(np.max(np.abs(delta)), 1e-9))
+            limits = self.world.robot.spec.limits
+            slow = 0.25 * np.asarray(limits.velocity)
+            move = time_parameterize(np.stack([q, q_next]), slow, np.asarray(limits.acceleration or limits.velocity))
+            self._record([execute(self.loop, move, "recover", settle=0.1)])
 
     def run(self, goal_text: str, goal: Formula, on_step: Callable[[StepReport], None] | None = None) -> RunReport:
         """Plan ``goal`` from the grounded world and execute it; ``on_step`` sees each step's report."""
