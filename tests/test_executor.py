@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import importlib.util
+import json
 import subprocess
 import sys
 from pathlib import Path
@@ -85,3 +86,15 @@ def test_run_without_skills_says_which_is_missing(tmp_path):
     out = _cli("run", "--domain", "kitchen", "--goal", "(open drawer1)", "--skills", str(tmp_path),
                "--out", str(tmp_path / "run"))
     assert out.returncode == 2 and "missing skill" in out.stderr
+
+
+@pytest.mark.slow
+def test_demo_opens_the_door_then_the_drawer_with_the_shipped_skills(tmp_path):
+    out = _cli("demo", "--out", str(tmp_path / "demo"))
+    assert out.returncode == 0, out.stdout + out.stderr
+    report = json.loads((tmp_path / "demo" / "report.json").read_text())
+    assert report["success"] and report["plan"][:2] == ["open_door door1", "open_drawer drawer1"]
+    done = [s["action"] for s in report["steps"] if s["success"]]
+    assert done == ["open_door door1", "open_drawer drawer1"]
+    assert report["unexpected_contacts"] == []
+    assert (tmp_path / "demo" / "run.gif").stat().st_size > 10_000

@@ -1,8 +1,9 @@
 """``cip-tamp demo``: the main job -- open the drawer behind the closed cabinet door, headless.
 
-The same as ``cip-tamp run --domain kitchen --goal "(open drawer1)" --seed 0 --record --out out/demo``
+The same as ``cip-tamp run --domain kitchen --goal "(open drawer1)" --seed 1 --record --out out/demo``
 with the skills shipped in ``skills/``: the planner finds open_door then open_drawer and the executor
-runs both, writing ``out/demo/report.json`` and ``out/demo/run.gif``.
+runs both, writing ``out/demo/report.json`` and ``out/demo/run.gif``. Seed 1 is a scene the shipped
+skills solve; ``cip-tamp evaluate`` gives the success rate over many scenes (README, "Status").
 """
 
 from __future__ import annotations
@@ -12,11 +13,11 @@ import argparse
 from cip_tamp.cli.run import add_run_arguments, execute
 from cip_tamp.tamp.goals import parse_goal
 
-DOMAIN, GOAL = "kitchen", "(open drawer1)"
+DOMAIN, GOAL, SEED = "kitchen", "(open drawer1)", 1
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
-    add_run_arguments(parser, "out/demo")
+    add_run_arguments(parser, "out/demo", SEED)
     parser.add_argument("--skills", default=None, help="skill library folder (default: the shipped skills/)")
     parser.add_argument("--no-record", action="store_true", help="skip the GIF (faster)")
 

@@ -14,8 +14,8 @@ from pathlib import Path
 from cip_tamp.cli.goal_args import add_goal_arguments, resolve_goal
 
 
-def add_run_arguments(parser: argparse.ArgumentParser, out: str) -> None:
-    parser.add_argument("--seed", type=int, default=0, help="scene seed: object poses and sizes (default: 0)")
+def add_run_arguments(parser: argparse.ArgumentParser, out: str, seed: int = 0) -> None:
+    parser.add_argument("--seed", type=int, default=seed, help=f"scene seed: object poses and sizes (default: {seed})")
     parser.add_argument("--out", type=Path, default=Path(out), help=f"output folder (default: {out})")
     parser.add_argument("--max-grasps", type=int, default=3, help="grasps tried per step before replanning")
     parser.add_argument("--gui", action="store_true", help="open the PyBullet window")
