@@ -7,13 +7,15 @@ import argparse
 import json
 
 from cip_tamp.cli.goal_args import add_goal_arguments, resolve_goal
+from cip_tamp.tamp.executor import ExecutorConfig
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     add_goal_arguments(parser)
     parser.add_argument("--scenes", type=int, default=50, help="number of scenes (default: 50)")
     parser.add_argument("--seed", type=int, default=0, help="first scene seed (default: 0)")
-    parser.add_argument("--max-grasps", type=int, default=3, help="grasps tried per step before replanning")
+    parser.add_argument("--max-grasps", type=int, default=ExecutorConfig.max_grasps,
+                        help=f"grasps tried per step before replanning (default: {ExecutorConfig.max_grasps})")
     parser.add_argument("--ray", action="store_true", help="run the scenes in parallel on Ray")
     parser.add_argument("--address", help="Ray cluster address (default: a local Ray)")
     parser.add_argument("--json", action="store_true", help="print one JSON object")
@@ -21,7 +23,6 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 def run(args: argparse.Namespace) -> int:
     from cip_tamp.tamp.evaluation import evaluate
-    from cip_tamp.tamp.executor import ExecutorConfig
     from cip_tamp.tamp.session import RunRequest
 
     if args.scenes < 1:

@@ -12,12 +12,14 @@ import sys
 from pathlib import Path
 
 from cip_tamp.cli.goal_args import add_goal_arguments, resolve_goal
+from cip_tamp.tamp.executor import ExecutorConfig
 
 
 def add_run_arguments(parser: argparse.ArgumentParser, out: str, seed: int = 0) -> None:
     parser.add_argument("--seed", type=int, default=seed, help=f"scene seed: object poses and sizes (default: {seed})")
     parser.add_argument("--out", type=Path, default=Path(out), help=f"output folder (default: {out})")
-    parser.add_argument("--max-grasps", type=int, default=3, help="grasps tried per step before replanning")
+    parser.add_argument("--max-grasps", type=int, default=ExecutorConfig.max_grasps,
+                        help=f"grasps tried per step before replanning (default: {ExecutorConfig.max_grasps})")
     parser.add_argument("--gui", action="store_true", help="open the PyBullet window")
 
 
@@ -35,7 +37,6 @@ def _print_step(step) -> None:
 
 
 def execute(args: argparse.Namespace, domain: str, goal_text: str, goal, record: bool) -> int:
-    from cip_tamp.tamp.executor import ExecutorConfig
     from cip_tamp.tamp.session import RunRequest, execute_goal
 
     request = RunRequest(domain, goal_text, goal, args.seed, args.skills, args.out, record, args.gui,

@@ -55,7 +55,7 @@ FREE_SPACE_PHASES = ("transit",)  # motions that must not touch anything
 class ExecutorConfig:
     """How hard the executor tries before it gives up, and the controller settings it runs π with."""
 
-    max_grasps: int = 3  # grasps tried per step before replanning
+    max_grasps: int = 5  # grasps tried per step before replanning
     max_replans: int = 1
     close_steps: int = 8  # control steps holding still while Γ closes on the handle
     policy_timeout_steps: int = 300  # B's time-out for π (15 s at 20 Hz)
@@ -212,8 +212,8 @@ class Executor:
 
         A skill with a learned initiation set starts from its own candidates (stored in the handle's
         frame, so they follow the part wherever it is now), ranked as its evaluation ranks them: by
-        smoothed success rate over the recorded outcomes. Without one -- or when none of its grasps is
-        reachable in this scene -- the part is perceived and its GPD-style candidates are ranked by the
+        smoothed success rate over the recorded outcomes. Without one -- or once none of its grasps is
+        left to try in this scene -- the part is perceived and its GPD-style candidates are ranked by the
         reachability score (manipulability × joint limits).
         """
         self._sync()
@@ -234,9 +234,10 @@ class Executor:
                 best = most_successful(wins, tries, left)
                 left.remove(best)
                 ranked.append(Candidate(by_index[best], ("skill", best), (wins[best] + 1) / (tries[best] + 2)))
-            if ranked or any(key[0] == "skill" for key in tried):
+            if ranked:
                 return ranked, reach.rejected
-            # None of the skill's own grasps is reachable here: perceive new ones (π has not seen them).
+            # None of the skill's own grasps is (or is any longer) usable here: perceive new ones, which
+            # π has not trained from -- a fallback, ranked by reachability.
         search = find_grasps(self.world, self.planning_scene, part)
         ranked = [Candidate(r, ("perceived", _rounded(search.grasps[r.index].features())), r.score)
                   for r in search.reachable]
