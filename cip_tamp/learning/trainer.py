@@ -61,6 +61,7 @@ class TrainArgs:
     pretrain_updates: int = 1000  # critic + plain-BC updates on the demonstrations before the first episode
     bc_warmup_steps: int = 500  # env steps with plain BC (no RL term, no Q-filter) while the critic learns
     demo_noise: float = 0.1  # σ of the noise executed on top of the expert's action (the clean one is cloned)
+    demo_tries: int = 30  # expert episodes tried at most to collect the ablation's demonstrations
     exploration_noise: float = 0.1
     batch_size: int = 256
     demo_batch_size: int = 64
@@ -181,13 +182,13 @@ class Trainer:
 
     # ---- the loop --------------------------------------------------------------------------------
     def _collect_demos(self) -> None:
-        """Up to ``demos`` successful expert episodes (at most 3× as many tries): the executed (noisy)
+        """Up to ``demos`` successful expert episodes (at most ``demo_tries`` tries): the executed (noisy)
         actions into the replay buffer, the expert's own into the demonstration buffer -- the noise shows
         the clone states off the expert's path and how the expert recovers from them (DART)."""
         env = self._fresh_env()
         expert = ArticulationExpert(env)
         tries = 0
-        while self.state.demos < self.ablation.demos and tries < 3 * self.ablation.demos:
+        while self.state.demos < self.ablation.demos and tries < self.args.demo_tries:
             steps: list[tuple] = []
             obs, _ = env.reset(seed=episode_seed(self.args.seed, -1 - tries))
             tries += 1
