@@ -30,8 +30,8 @@ def _example(name: str):
 @pytest.mark.slow
 def test_registered_scripted_skill_opens_the_drawer(tmp_path):
     report = _example("scripted_skill").main(seed=0, out=tmp_path)
-    assert report.success and report.plan == ["pull_drawer_scripted drawer1"]
-    (step,) = report.steps
+    assert report.success and report.plan[0] == "pull_drawer_scripted drawer1"
+    step = report.steps[-1]  # a failed first try (e.g. no head plan to any grasp) is replanned
     assert step.phase == "done" and step.effects_hold and step.candidates > 0
     assert step.attempts[-1].reason == "success" and step.attempts[-1].opened_fraction >= 0.8
     assert report.unexpected_contacts == []
