@@ -18,13 +18,14 @@ and closed. With ``learn_initiation`` each episode's β/B verdict is recorded in
 from __future__ import annotations
 
 import dataclasses
-import math
 from typing import ClassVar
 
 import gymnasium as gym
 import numpy as np
 
 from cip_tamp.cip.initiation import GraspInitiationSet
+from cip_tamp.cip.observation import OBSERVATION_NAMES, policy_observation
+from cip_tamp.cip.runner import PUSHING
 from cip_tamp.control import (
     ControlLoop,
     Evidence,
@@ -51,19 +52,12 @@ from cip_tamp.motion import PlanningScene, load_profile
 from cip_tamp.scene import Link
 from cip_tamp.world import World
 
-OBSERVATION_NAMES: tuple[str, ...] = (
-    *(f"q{i}" for i in range(7)), *(f"dq{i}" for i in range(7)), "tcp_x", "tcp_y", "tcp_z",
-    *(f"tcp_r{r}{c}" for c in range(2) for r in range(3)), "gripper_width",
-    *(f"taxel_{f}{k}" for f in ("l", "r") for k in range(3)), "part_fraction", "part_velocity",
-    "handle_dx", "handle_dy", "handle_dz",
-)
 ACTION_NAMES: tuple[str, ...] = ("dx", "dy", "dz", "rx", "ry", "rz", "kpx", "kpy", "kpz", "krx", "kry", "krz",
                                  "gripper")
 CLOSE_STEPS = 8  # control steps holding still while Γ closes on the handle
 PRESET_FRACTION = 0.9  # where preset-open parts are put (above the 'open' predicate's 0.8)
 HOME_HORIZON_FACTOR = 2  # a start at home must also reach and grasp: twice the steps (the expert needs ~55)
 SCENE_DRAWS = 20  # scene draws tried before giving up on finding a reachable grasp
-PUSHING = 0.05  # |Δp| action entries above this count as pushing for B's stuck test
 
 
 def env_id(task_name: str, ablation_name: str) -> str:
@@ -205,18 +199,7 @@ class CipEnv(gym.Env):
         return potential(self.reward_config, float(np.linalg.norm(self.handle_position() - X_WT.translation)), held)
 
     def _observe(self) -> np.ndarray:
-        obs = self.world.observe()
-        pr = obs.proprio
-        q_part, dq_part = obs.parts[self.part.name]
-        travel = abs(self.part.open - self.part.closed)
-        sign = math.copysign(1.0, self.part.open - self.part.closed)
-        vec = np.concatenate([
-            pr.q, np.clip(pr.dq, -10.0, 10.0) / 10.0, pr.X_WT.translation, pr.X_WT.rotation[:, :2].T.ravel(),
-            [pr.gripper_width], obs.tactile.taxels.ravel()[:6] / 40.0,
-            [opening(self.part, q_part) / travel, sign * dq_part / travel],
-            self.handle_position() - pr.X_WT.translation,
-        ])
-        return vec.astype(np.float32)
+        return policy_observation(self.world, self.part.name)
 
 
 def register_envs() -> list[str]:
