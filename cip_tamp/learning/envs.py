@@ -25,17 +25,13 @@ import numpy as np
 
 from cip_tamp.cip.initiation import GraspInitiationSet
 from cip_tamp.cip.observation import OBSERVATION_NAMES, policy_observation
-from cip_tamp.cip.runner import PUSHING
+from cip_tamp.cip.runner import PolicyPhase
 from cip_tamp.control import (
     ControlLoop,
-    Evidence,
     FailureConfig,
     Reason,
     SafetyCounters,
-    SuccessConfig,
-    Termination,
     load_control_config,
-    opening,
 )
 from cip_tamp.learning.grasps import (
     GraspCandidate,
@@ -93,10 +89,7 @@ class CipEnv(gym.Env):
     # ---- scene -----------------------------------------------------------------------------------
     def _bind_scene(self) -> None:
         self.scene_object, self.part = self.world.scene.part(self.task.part)
-        travel = abs(self.part.open - self.part.closed)
-        self.termination = Termination(self.world.robot.spec,
-                                       SuccessConfig(self.part.name, self.task.success_fraction * travel),
-                                       self.failure)
+        self.phase = PolicyPhase(self.loop, self.part.name, self.task.success_fraction, self.failure)
 
     def _handle_link(self) -> Link:
         obj, part = self.world.scene.part(self.task.part)
@@ -106,11 +99,10 @@ class CipEnv(gym.Env):
         return self.world.link_pose(self.scene_object.name, self.part.handle_link).translation
 
     def fraction(self) -> float:
-        q, _ = self.world.object_joint_state(self.part.name)
-        return float(np.clip(opening(self.part, q) / abs(self.part.open - self.part.closed), -1.0, 2.0))
+        return self.phase.fraction()
 
     def held(self) -> bool:
-        return self.loop.gripper.grasp(self.scene_object.name, self.part.handle_link).held
+        return self.phase.held()
 
     def planning_scene(self) -> PlanningScene:
         joints = {o.name: o.joint_positions() for o in self.world.objects.values()}
@@ -129,7 +121,7 @@ class CipEnv(gym.Env):
                 scene_seed = int(self.np_random.integers(2**31 - 1))
         else:
             raise NoReachableGrasp(f"no reachable grasp in {SCENE_DRAWS} scenes of '{self.task.domain}'")
-        self.termination.reset()
+        self.phase.reset()
         self._phi = self._potential()
         self._fraction = self.fraction()
         return self._observe(), {"scene_seed": scene_seed, "grasp": None if self.grasp is None else self.grasp.index}
@@ -169,14 +161,7 @@ class CipEnv(gym.Env):
         self.loop.safety.counters = SafetyCounters()  # count the policy's interventions only
 
     def step(self, action: np.ndarray) -> tuple[np.ndarray, float, bool, bool, dict]:
-        action = np.asarray(action, dtype=float)
-        self.loop.step(action)
-        q, _ = self.world.arm_state()
-        held = self.held()
-        fraction = self.fraction()
-        travel = abs(self.part.open - self.part.closed)
-        verdict = self.termination.update(Evidence(q, fraction * travel, held,
-                                                   bool(np.max(np.abs(action[:3])) > PUSHING)))
+        verdict, fraction, held = self.phase.step(action)
         phi = self._potential(held)
         r = reward(self.reward_config, self._fraction, fraction, self._phi, phi, verdict.success)
         self._phi, self._fraction = phi, fraction
