@@ -8,7 +8,7 @@ import pytest
 
 from cip_tamp.control import ControlLoop
 from cip_tamp.motion import PlanningScene, handle_grasp, load_profile, plan_head, plan_tail
-from cip_tamp.motion.execute import ExecutionReport, execute_head, execute_tail, sync_from_world
+from cip_tamp.motion.execute import ExecutionReport, execute_head, execute_tail, open_gripper, sync_from_world
 from cip_tamp.robot import RobotModel
 from cip_tamp.world import World
 
@@ -70,3 +70,18 @@ def test_tail_stitches_into_the_next_head(kitchen):
     _check(reports)
     # an oblique grasp of the drawer's bar (3 cm standoff) presses a fingertip on the drawer front
     assert np.linalg.norm(world.proprioception().X_WT.translation - tail.next_head.X_WG.translation) < 0.01
+
+
+def test_the_hand_closes_again_after_a_tail_opened_it(kitchen):
+    """A tail opens the hand through Γ, so the next grasp's close is not skipped as already sent."""
+    world, loop, _, _ = kitchen
+    close = np.zeros(13)
+    close[12] = 1.0
+    for action, width in ((close, 0.01), (None, 0.07), (close, 0.01)):
+        if action is None:
+            open_gripper(loop)
+        else:
+            for _ in range(10):
+                loop.step(action)
+        measured = world.proprioception().gripper_width
+        assert measured < width if width < 0.05 else measured > width, (action, measured)

@@ -54,9 +54,10 @@ def execute(loop: ControlLoop, trajectory: Trajectory, phase: str, settle: float
 
 
 def open_gripper(loop: ControlLoop, seconds: float = 0.3) -> ExecutionReport:
-    """Open fully while holding the arm still (the first step of every tail)."""
-    spec = loop.world.robot.spec
-    loop.world.command_gripper(spec.gripper.max_width if spec.gripper else None)
+    """Open fully while holding the arm still (the first step of every tail). Through Γ, so Γ knows the
+    hand is open and the next close is sent (a command it believes already given is skipped)."""
+    if loop.world.robot.spec.gripper is not None:
+        loop.gripper.command(-1.0)
     q, _ = loop.world.arm_state()
     return execute(loop, Trajectory(np.stack([q, q]), ()), "open", settle=seconds)
 
