@@ -1,6 +1,6 @@
 """Motion: the planning scene (pinocchio + coal / python-fcl), OMPL planning, timing, head and tail."""
 
-from cip_tamp.motion.approach import HeadPlan, TailPlan, handle_grasp, plan_head, plan_tail
+from cip_tamp.motion.approach import HeadPlan, TailPlan, approach_path, handle_grasp, plan_head, plan_tail
 from cip_tamp.motion.errors import (
     ApproachBlocked,
     Evidence,
@@ -20,6 +20,6 @@ from cip_tamp.motion.timing import Trajectory, time_parameterize
 __all__ = [
     "ApproachBlocked", "DisabledPairs", "Evidence", "GoalInCollision", "GoalUnreachable", "HeadPlan", "JointPath",
     "MotionPlanningError", "OutsideJointLimits", "PlannerProfile", "PlanningScene", "PlanningTimeout", "SelfCollisionConfig",
-    "StartInCollision", "TailPlan", "Trajectory", "available_profiles", "disabled_pairs", "handle_grasp",
-    "load_profile", "plan_head", "plan_joint_path", "plan_tail", "time_parameterize",
+    "StartInCollision", "TailPlan", "Trajectory", "approach_path", "available_profiles", "disabled_pairs",
+    "handle_grasp", "load_profile", "plan_head", "plan_joint_path", "plan_tail", "time_parameterize",
 ]

@@ -53,13 +53,16 @@ class TailPlan:
     next_head: HeadPlan | None = None
 
 
-def handle_grasp(X_WH: pin.SE3, roll: float = 0.0, tilt: float = 0.0) -> pin.SE3:
+def handle_grasp(X_WH: pin.SE3, roll: float = 0.0, tilt: float = 0.0, pitch: float = 0.0) -> pin.SE3:
     """A grasp on a handle (frame of :mod:`cip_tamp.scene.handles`: bar along z, surface at +x): the
     approach axis (TCP z) points into the surface and the fingers close across the bar; ``tilt`` turns
     the approach about the bar (a horizontal approach to a horizontal bar sits at the Panda's wrist
-    limits), ``roll`` turns the hand about the approach axis (π gives the mirrored wrist)."""
+    limits), ``pitch`` turns it about the closing axis towards the bar's -z end (a vertical bar is then
+    met from above, where the Panda's wrist has room), ``roll`` turns the hand about the approach axis
+    (π gives the mirrored wrist)."""
     R_HG = np.array([[0.0, 0.0, 1.0], [0.0, -1.0, 0.0], [1.0, 0.0, 0.0]])
     return (X_WH * pin.SE3(pin.utils.rpyToMatrix(0.0, 0.0, tilt), np.zeros(3)) * pin.SE3(R_HG, np.zeros(3))
+            * pin.SE3(pin.utils.rpyToMatrix(0.0, -pitch, 0.0), np.zeros(3))
             * pin.SE3(pin.utils.rpyToMatrix(0.0, 0.0, roll), np.zeros(3)))
 
 
@@ -117,10 +120,23 @@ def _cartesian_line(scene: PlanningScene, q0: np.ndarray, X_WG0: pin.SE3, offset
     return np.array(waypoints)
 
 
+def approach_path(scene: PlanningScene, q_pregrasp: np.ndarray, X_WG: pin.SE3, profile: PlannerProfile,
+                  allowed_contact: frozenset[str] = frozenset()) -> np.ndarray:
+    """The head's straight approach from the pre-grasp configuration to grasp ``X_WG``, as joint
+    waypoints (the last is the grasp configuration the head ends in); raises :class:`ApproachBlocked`.
+
+    Why public: training starts must be grasps the executor's head can reach the same way."""
+    d = profile.approach.pre_grasp_distance * _axis(profile)
+    X_WP = X_WG * pin.SE3(np.eye(3), -d)
+    evidence = Evidence(np.asarray(q_pregrasp, dtype=float), X_WG, "approach", "not run", 0.0, 0)
+    return _cartesian_line(scene, np.asarray(q_pregrasp, dtype=float), X_WP, d, profile, allowed_contact, evidence)
+
+
 def _ik_candidates(scene: PlanningScene, targets: Sequence[pin.SE3], q_seed: np.ndarray, profile: PlannerProfile,
-                   seed: int, evidence) -> Iterator[tuple[int, IKSolution]]:
-    """(target index, solution), cheapest first: every target's solution nearest ``q_seed``, then
-    nearest home (the arm's natural posture: a seed near an object often yields an arm folded into
+                   seed: int, evidence, prefer: np.ndarray | None = None) -> Iterator[tuple[int, IKSolution]]:
+    """(target index, solution), cheapest first: every target's solution nearest ``prefer`` (a grasp
+    configuration chosen beforehand, e.g. by a reachability ranking: its IK branch), nearest
+    ``q_seed``, then nearest home (the arm's natural posture: a seed near an object often yields an arm folded into
     it; both on a budget of ``ik_seeded_iterations``, which a nearby solution needs far less than), then
     up to ``ik_attempts`` ranked ones per target from random restarts -- each stage only if
     nothing earlier was usable. Solutions within the joint-limit margin are skipped (IK clipped to the
@@ -130,7 +146,8 @@ def _ik_candidates(scene: PlanningScene, targets: Sequence[pin.SE3], q_seed: np.
     margin, tried, best = profile.joint_limit_margin, [], None
     home = np.asarray(scene.robot.spec.home, dtype=float)
     single = IKConfig(restarts=1, solutions=1, seed=seed, max_iterations=profile.ik_seeded_iterations)
-    stages = [(q_seed, single), (home, single),
+    stages = [(prefer, single)] if prefer is not None else []
+    stages += [(q_seed, single), (home, single),
               (q_seed, IKConfig(restarts=profile.ik_restarts, solutions=profile.ik_attempts, seed=seed + 1))]
     answers: dict[tuple[bytes, IKConfig, int], list[IKSolution] | NoIKSolution] = {}
     for start, cfg in stages:
@@ -155,12 +172,14 @@ def _ik_candidates(scene: PlanningScene, targets: Sequence[pin.SE3], q_seed: np.
 
 
 def plan_head(scene: PlanningScene, q_current: np.ndarray, X_WG: pin.SE3 | Sequence[pin.SE3], profile: PlannerProfile,
-              allowed_contact: frozenset[str] = frozenset(), seed: int = 0) -> HeadPlan:
+              allowed_contact: frozenset[str] = frozenset(), seed: int = 0,
+              q_grasp: np.ndarray | None = None) -> HeadPlan:
     """Plan current → pre-grasp (backed off along the approach axis) → straight approach to the grasp.
 
     ``X_WG`` is one grasp or a list of candidates (e.g. wrist rolls and tilts); IK solutions of their
     pre-grasps are tried in turn and the last failure is raised if none works. ``allowed_contact``
-    names scene links (``object/link``) the approach may touch (e.g. the handle).
+    names scene links (``object/link``) the approach may touch (e.g. the handle). ``q_grasp``, if
+    given, is tried first as the grasp's IK branch (the configuration a skill was trained to start from).
     """
     t0 = time.perf_counter()
     q_current = np.asarray(q_current, dtype=float)
@@ -172,7 +191,8 @@ def plan_head(scene: PlanningScene, q_current: np.ndarray, X_WG: pin.SE3 | Seque
         return Evidence(q_current, X_WG, check, status, time.perf_counter() - t0, seed, pairs)
 
     failure: MotionPlanningError | None = None
-    for i, sol in _ik_candidates(scene, pregrasps, q_current, profile, seed, evidence):
+    prefer = None if q_grasp is None else np.asarray(q_grasp, dtype=float)
+    for i, sol in _ik_candidates(scene, pregrasps, q_current, profile, seed, evidence, prefer):
         if scene.checker.in_collision(sol.q):
             failure = GoalInCollision(evidence("goal", pairs=tuple(scene.checker.colliding_pairs(sol.q))), "pre-grasp")
             continue
