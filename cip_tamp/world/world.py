@@ -28,6 +28,14 @@ W = TypeVar("W", bound="World")
 TorqueController = Callable[[np.ndarray, np.ndarray], np.ndarray]  # (q, dq) -> arm torques
 
 
+# Camera directions in an object's frame (towards the robot, sideways, up) for the views right and left
+# of a link, preferred first: one view from each side sees both sides of a bar; the steeper ones stand
+# in when the line of sight is blocked (the arm at home hides a drawer's handle from the left, an open
+# door can from the right).
+VIEW_OFFSETS: tuple[tuple[tuple[float, float, float], ...], ...] = tuple(
+    ((-1.0, side * 0.7, 0.6), (-1.0, side * 0.35, 0.9), (-0.6, side * 0.3, 1.2)) for side in (-1.0, 1.0))
+
+
 @dataclass(frozen=True)
 class WorldConfig:
     physics_hz: int = 240
@@ -221,12 +229,20 @@ class World:
 
     def views_of(self, obj: str, link: str, distance: float = 0.5, width: int = 160, height: int = 120
                  ) -> list[CameraSpec]:
-        """Two cameras on the robot's side of an object, left and right of the link, looking at it."""
+        """Two cameras on the robot's side of an object looking at the link, one right and one left of
+        it: on each side the first of :data:`VIEW_OFFSETS` whose line of sight to the link's origin is
+        not blocked by anything else (the preferred one if all are)."""
+        o = self.object(obj)
         target = self.link_pose(obj, link).translation
         R_WO = self.scene.object(obj).X_WO.rotation
-        offsets = [np.array([-1.0, side, 0.6]) for side in (-0.7, 0.7)]
-        eyes = [target + distance * R_WO @ (d / np.linalg.norm(d)) for d in offsets]
-        return [CameraSpec(tuple(e), tuple(target), width=width, height=height) for e in eyes]
+        cams = []
+        for offsets in VIEW_OFFSETS:
+            eyes = [target + distance * R_WO @ (np.array(d) / np.linalg.norm(d)) for d in offsets]
+            hits = p.rayTestBatch([tuple(e) for e in eyes], [tuple(target)] * len(eyes), physicsClientId=self.client)
+            clear = [e for e, h in zip(eyes, hits, strict=True)
+                     if h[0] < 0 or (h[0] == o.body and h[1] == o.index.link(link))]
+            cams.append(CameraSpec(tuple((clear or eyes)[0]), tuple(target), width=width, height=height))
+        return cams
 
     def point_cloud(self, obj: str, link: str, cameras: list[CameraSpec] | None = None) -> np.ndarray:
         """World-frame points (N, 3) of one object link, merged over ``cameras`` (default: two views)."""
