@@ -15,7 +15,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--scenes", type=int, default=50, help="number of scenes (default: 50)")
     parser.add_argument("--seed", type=int, default=0, help="first scene seed (default: 0)")
     parser.add_argument("--max-grasps", type=int, default=ExecutorConfig.max_grasps,
-                        help=f"grasps tried per step before replanning (default: {ExecutorConfig.max_grasps})")
+                        help=f"grasps the hand is sent to per step before replanning (default: {ExecutorConfig.max_grasps})")
     parser.add_argument("--ray", action="store_true", help="run the scenes in parallel on Ray")
     parser.add_argument("--address", help="Ray cluster address (default: a local Ray)")
     parser.add_argument("--json", action="store_true", help="print one JSON object")

@@ -19,7 +19,7 @@ def add_run_arguments(parser: argparse.ArgumentParser, out: str, seed: int = 0) 
     parser.add_argument("--seed", type=int, default=seed, help=f"scene seed: object poses and sizes (default: {seed})")
     parser.add_argument("--out", type=Path, default=Path(out), help=f"output folder (default: {out})")
     parser.add_argument("--max-grasps", type=int, default=ExecutorConfig.max_grasps,
-                        help=f"grasps tried per step before replanning (default: {ExecutorConfig.max_grasps})")
+                        help=f"grasps the hand is sent to per step before replanning (default: {ExecutorConfig.max_grasps})")
     parser.add_argument("--gui", action="store_true", help="open the PyBullet window")
 
 

@@ -55,7 +55,8 @@ FREE_SPACE_PHASES = ("transit",)  # motions that must not touch anything
 class ExecutorConfig:
     """How hard the executor tries before it gives up, and the controller settings it runs π with."""
 
-    max_grasps: int = 5  # grasps tried per step before replanning
+    max_grasps: int = 5  # grasps tried (the hand sent to them) per step before replanning
+    max_candidates: int = 20  # grasps planned for per step: those without a head plan cost no motion
     max_replans: int = 1
     close_steps: int = 8  # control steps holding still while Γ closes on the handle
     policy_timeout_steps: int = 300  # B's time-out for π (15 s at 20 Hz)
@@ -63,6 +64,7 @@ class ExecutorConfig:
 
     def __post_init__(self) -> None:
         require(self.max_grasps >= 1, "max_grasps", "expected at least 1")
+        require(self.max_candidates >= 1, "max_candidates", "expected at least 1")
         require(self.max_replans >= 0, "max_replans", "expected 0 or more")
         require(self.close_steps >= 1, "close_steps", "expected at least 1")
 
@@ -137,7 +139,7 @@ class Executor:
         allowed = frozenset({f"{obj.name}/{pt.handle_link}"})
         t0 = time.perf_counter()
         try:
-            head = self._plan_head(grasp.X_WG, allowed, seed)
+            head = self._plan_head(grasp.X_WG, allowed, seed, grasp.ik.q)
         except MotionPlanningError as err:
             attempt.reason, attempt.detail = "no_head_plan", str(err)
             attempt.planning_s = time.perf_counter() - t0
@@ -165,9 +167,11 @@ class Executor:
         attempt.execution_s = time.perf_counter() - t1
         return attempt
 
-    def _plan_head(self, X_WG: pin.SE3, allowed: frozenset[str], seed: int) -> HeadPlan:
+    def _plan_head(self, X_WG: pin.SE3, allowed: frozenset[str], seed: int, q_grasp: np.ndarray) -> HeadPlan:
         """The head from where the last retreat ended (stitched: one transit from release to pre-grasp);
-        if no such plan exists, the tail's transit home is executed and the head planned from home."""
+        if no such plan exists, the tail's transit home is executed and the head planned from home.
+        ``q_grasp`` (the reachability ranking's configuration, the one training starts from) is the
+        IK branch tried first."""
         self._sync()
         q_now, _ = self.world.arm_state()
         start = q_now
@@ -175,12 +179,12 @@ class Executor:
             q_end = self._last_tail.retreat.waypoints[-1]
             start = q_end if np.max(np.abs(q_now - q_end)) < 0.05 else q_now
         try:
-            return plan_head(self.planning_scene, start, X_WG, self.profile, allowed, seed)
+            return plan_head(self.planning_scene, start, X_WG, self.profile, allowed, seed, q_grasp)
         except MotionPlanningError:
             if not self._go_home(seed):
                 raise
         self._sync()
-        return plan_head(self.planning_scene, self.world.arm_state()[0], X_WG, self.profile, allowed, seed)
+        return plan_head(self.planning_scene, self.world.arm_state()[0], X_WG, self.profile, allowed, seed, q_grasp)
 
     def _retreat(self, allowed: frozenset[str], seed: int) -> None:
         """The tail: open Γ and back off along the approach axis. The next skill's head plans on from
@@ -245,18 +249,26 @@ class Executor:
         return sorted(ranked, key=lambda c: -c.score), search.rejected
 
     def execute_step(self, step: PlanStep, seed: int) -> StepReport:
-        """Up to ``max_grasps`` attempts; each re-perceives the part first (a failed attempt may have
-        moved it), so a fallback grasp is planned to where the handle is now."""
+        """Up to ``max_grasps`` grasps tried with the hand; each re-perceives the part first (a failed
+        attempt may have moved it), so a fallback grasp is planned to where the handle is now. A grasp
+        with no head plan is skipped without counting (the arm has not moved), up to ``max_candidates``."""
         report = StepReport(str(step))
         skill = _bound(self.library.get(step.skill))
         part = step.binding[skill.spec.success.object]
         tried: set[tuple] = set()
-        for k in range(self.config.max_grasps):
+        executed, looked_from_home = 0, False
+        while executed < self.config.max_grasps and len(report.attempts) < self.config.max_candidates:
+            k = len(report.attempts)
             t0 = time.perf_counter()
             ranked, rejected = self._ranked_grasps(skill, part, tried)
             report.planning_s += time.perf_counter() - t0
             if k == 0:
                 report.candidates = len(ranked)
+            if not ranked and not looked_from_home and self._away_from_home():
+                # the arm may hide the part from the cameras or block its grasps: look again from home
+                self._go_home(seed)
+                looked_from_home = True
+                continue
             if not ranked:
                 if k == 0:
                     report.failure_reason = "no_reachable_grasp"
@@ -270,7 +282,9 @@ class Executor:
             report.execution_s += attempt.execution_s
             if attempt.success:
                 break
-            self._go_home(seed + k)  # a safe start for the next grasp: heads plan well from home
+            if attempt.reason != "no_head_plan":
+                executed += 1
+                self._go_home(seed + k)  # a safe start for the next grasp: heads plan well from home
         if not report.attempts:
             return report
         last = report.attempts[-1]
@@ -293,6 +307,10 @@ class Executor:
         state = self._state()
         effects = And((*spec.add_atoms, *(Not(a) for a in spec.delete_atoms)))
         return evaluate(effects, state, step.binding)
+
+    def _away_from_home(self, tolerance: float = 0.05) -> bool:
+        home = np.asarray(self.world.robot.spec.home, dtype=float)
+        return bool(np.max(np.abs(self.world.arm_state()[0] - home)) > tolerance)
 
     def _go_home(self, seed: int = 0) -> bool:
         """The last tail's transit home from where its retreat ended; after a compliant back-off (no
