@@ -62,6 +62,26 @@ def test_head_and_teleport_reach_the_same_start_state(door_env):
         head.close()
 
 
+def test_training_starts_are_grasps_the_executor_head_can_plan():
+    """The kitchen door's training starts (teleported) are grasps the executor's head plans to from
+    home -- transit, joint-limit margin and straight approach -- ending in the same configuration."""
+    from cip_tamp.motion import plan_head
+
+    env = CipEnv("open_door", "cip")
+    try:
+        assert len(env.initiation.grasps) == 12  # roll x tilt at two pitches
+        home = np.asarray(env.world.robot.spec.home, dtype=float)
+        for seed in range(3):
+            env.reset(options={"scene_seed": seed})
+            allowed = frozenset({f"{env.scene_object.name}/{env.part.handle_link}"})
+            head = plan_head(env.planning_scene(), home, env.grasp.X_WG, env.profile, allowed, seed)
+            X_WT = env.loop.model.forward_kinematics(env.grasp.q)
+            assert np.linalg.norm(X_WT.translation - env.grasp.X_WG.translation) < 1e-3
+            assert env.loop.model.forward_kinematics(head.q_grasp).isApprox(X_WT, 1e-3)
+    finally:
+        env.close()
+
+
 def test_the_expert_opens_the_door_from_most_grasps(door_env):
     """A demonstrator, not a policy: some grasps defeat it (the hand slips), so most scenes must do."""
     expert, outcomes = ArticulationExpert(door_env), []

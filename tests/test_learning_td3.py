@@ -106,3 +106,8 @@ def test_candidate_grasps_are_distinct_in_the_handle_frame():
     assert len(poses) == len(grasps)
     # the classifier's features fold the two wrist rolls together (the closing axis is sign-normalised)
     assert len({tuple(np.round(g.features(), 6)) for g in grasps}) == len(grasps) // 2
+    pitched = object_grasps(link, (0.0, 0.3))
+    assert len(pitched) == 2 * len(grasps) and [g.X_OG for g in pitched[:len(grasps)]] == [g.X_OG for g in grasps]
+    # a pitched grasp still approaches into the surface (+x) but comes down the bar (towards its -z end)
+    approach = pitched[len(grasps) + 1].X_OG.rotation[:, 2]  # roll 0, tilt 0, pitch 0.3
+    assert approach[2] < -0.29 and approach[0] > 0.95  # into the surface (+x), coming down the bar

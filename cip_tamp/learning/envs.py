@@ -74,7 +74,7 @@ class CipEnv(gym.Env):
         cfg = dataclasses.replace(cfg, safety=dataclasses.replace(cfg.safety, enabled=self.ablation.safety))
         self.loop = ControlLoop(self.world, cfg)
         self.profile = load_profile("default")
-        self.initiation = GraspInitiationSet(object_grasps(self._handle_link()))
+        self.initiation = GraspInitiationSet(object_grasps(self._handle_link(), self.task.grasp_pitches))
         home = self.ablation.start == "home"
         self.horizon = HOME_HORIZON_FACTOR * self.task.horizon if home else self.task.horizon
         never = self.horizon + 1  # e2e holds nothing at first: no contact-lost or stuck test
@@ -151,9 +151,9 @@ class CipEnv(gym.Env):
             def choose(available: list[int]) -> int:
                 return available[int(self.np_random.integers(len(available)))]
         self.grasp = choose_reachable(
-            choose, lambda i: reach(ps, self.profile, X_WH, allowed, self.ablation.ranked_ik, scene_seed, i),
+            choose, lambda i: reach(ps, self.profile, X_WH, allowed, self.ablation.ranked_ik, i, self.task.grasp_pitches),
             len(self.initiation.grasps))
-        move_to_grasp(self.loop, self.start_mode, ps, self.profile, self.grasp.q_pregrasp, self.grasp.q, scene_seed)
+        move_to_grasp(self.loop, self.start_mode, ps, self.profile, self.grasp, allowed, scene_seed)
         hold = np.zeros(len(ACTION_NAMES))
         hold[12] = 1.0
         for _ in range(CLOSE_STEPS):

@@ -41,7 +41,8 @@ class ArticulationExpert:
         X_WH = self._handle_pose()
         allowed = frozenset({f"{env.scene_object.name}/{env.part.handle_link}"})
         ps = env.planning_scene()
-        found = [reach(ps, env.profile, X_WH, allowed, True, 0, i) for i in range(len(candidate_params()))]
+        pitches = env.task.grasp_pitches
+        found = [reach(ps, env.profile, X_WH, allowed, True, i, pitches) for i in range(len(candidate_params(pitches)))]
         found = [g for g in found if g is not None]
         if not found:
             raise NoReachableGrasp("the expert found no reachable grasp from home")

@@ -1,42 +1,49 @@
 """Start grasps: a fixed candidate list on a part's handle, and the first one the head can reach.
 
-Why a small analytic list in the handle frame: a bar grasped across admits the hand's two wrist rolls
-and a few approach tilts about the bar; as :class:`~cip_tamp.cip.grasps.ObjectGrasp` s in the handle
+Why a small analytic list in the handle frame: a bar grasped across admits the hand's two wrist rolls,
+a few approach tilts about the bar and, where the task asks for them, pitches along it; as
+:class:`~cip_tamp.cip.grasps.ObjectGrasp` s in the handle
 frame they are the same arms in every randomised scene, so the initiation set
 (:class:`~cip_tamp.cip.initiation.GraspInitiationSet`: UCB while training, its classifier after) learns
 which of them let the arm follow the part without a joint limit or a slip; the "head" ablations take
-one uniformly. Reachability is checked here, lazily, with what the head needs besides IK: grasp and
-pre-grasp collision-free and the motion profile's joint-limit margin inside the limits.
+one uniformly. Reachability is checked here, lazily, with what the executor's head needs besides the
+transit: grasp and pre-grasp collision-free, the motion profile's joint-limit margin inside the
+limits, and the straight approach between them feasible (:func:`~cip_tamp.motion.approach_path`) --
+the start configuration is that approach's end, so a training start is one the executor can reach.
 """
 
 from __future__ import annotations
 
 import math
 from collections.abc import Callable
-from dataclasses import replace
 from typing import NamedTuple
 
 import numpy as np
 import pinocchio as pin
 
 from cip_tamp.cip.grasps import ObjectGrasp
+from cip_tamp.cip.reachability import ReachConfig
 from cip_tamp.errors import CipTampError
-from cip_tamp.learning.head import pregrasp
-from cip_tamp.motion import PlannerProfile, PlanningScene, handle_grasp
+from cip_tamp.motion import ApproachBlocked, PlannerProfile, PlanningScene, approach_path, handle_grasp
 from cip_tamp.motion.ompl_planner import within_margin
 from cip_tamp.robot import IKConfig, NoIKSolution, solve_ik
 from cip_tamp.scene import Cylinder, Link
 
 ROLLS = (0.0, math.pi)
 TILTS = (-0.4, 0.0, 0.4)  # rad about the bar; larger tilts put a fingertip into the door
-# Few restarts, short descents: IK dominates a reset; converging descents need well under 100 iterations.
-GRASP_IK = IKConfig(max_iterations=100, restarts=8, solutions=4)
+# The executor's reachability IK (same settings, seed and start, so the same ranked solutions): the
+# configuration a skill trains from is the one the executor's head is then asked to reach first.
+_REACH = ReachConfig()
+GRASP_IK = IKConfig(max_iterations=_REACH.iterations, restarts=_REACH.restarts, solutions=_REACH.solutions,
+                    seed=_REACH.seed)
+
+
+GraspParams = tuple[float, float, float]  # roll, tilt, pitch (rad) of motion.handle_grasp
 
 
 class GraspCandidate(NamedTuple):
-    index: int  # into the fixed candidate list (roll-major): the initiation set's arm
-    roll: float
-    tilt: float
+    index: int  # into the task's candidate list (pitch-major, then roll): the initiation set's arm
+    params: GraspParams
     X_WG: pin.SE3
     q: np.ndarray  # arm configuration at the grasp
     q_pregrasp: np.ndarray  # on the same IK branch, backed off along the approach axis
@@ -46,16 +53,24 @@ class NoReachableGrasp(CipTampError):
     """No candidate grasp on the handle has a collision-free IK solution."""
 
 
-def candidate_params() -> list[tuple[float, float]]:
-    return [(r, t) for r in ROLLS for t in TILTS]
+def candidate_params(pitches: tuple[float, ...] = (0.0,)) -> list[GraspParams]:
+    """Every roll × tilt at each of ``pitches`` (a task's :attr:`~cip_tamp.learning.tasks.Task.grasp_pitches`)."""
+    return [(r, t, p) for p in pitches for r in ROLLS for t in TILTS]
 
 
-def object_grasps(handle: Link) -> list[ObjectGrasp]:
+def object_grasps(handle: Link, pitches: tuple[float, ...] = (0.0,)) -> list[ObjectGrasp]:
     """The candidates as grasps ``X_OG`` in the handle-link frame (the initiation set's arms); the width
     is the bar's thickness (its grip shape comes first, see :func:`cip_tamp.scene.handles.handle_link`)."""
     g = handle.shapes[0].geometry
     width = 2.0 * g.radius if isinstance(g, Cylinder) else float(g.size[0])
-    return [ObjectGrasp(handle_grasp(pin.SE3.Identity(), roll=r, tilt=t), width) for r, t in candidate_params()]
+    return [ObjectGrasp(handle_grasp(pin.SE3.Identity(), *params), width) for params in candidate_params(pitches)]
+
+
+def pregrasp(scene: PlanningScene, profile: PlannerProfile, X_WG: pin.SE3, q_grasp: np.ndarray) -> np.ndarray:
+    """The pre-grasp on the grasp's IK branch: backed off along the approach axis, seeded from ``q_grasp``."""
+    axis = np.asarray(profile.approach.approach_axis, dtype=float)
+    X_WP = X_WG * pin.SE3(np.eye(3), -profile.approach.pre_grasp_distance * axis / np.linalg.norm(axis))
+    return solve_ik(scene.robot, X_WP, q_grasp, config=IKConfig(restarts=1, solutions=1))[0].q
 
 
 def _usable(scene: PlanningScene, q: np.ndarray, margin: float, allowed: frozenset[str]) -> bool:
@@ -63,15 +78,15 @@ def _usable(scene: PlanningScene, q: np.ndarray, margin: float, allowed: frozens
 
 
 def reach(scene: PlanningScene, profile: PlannerProfile, X_WH: pin.SE3, allowed: frozenset[str], ranked: bool,
-          seed: int, i: int) -> GraspCandidate | None:
+          i: int, pitches: tuple[float, ...] = (0.0,)) -> GraspCandidate | None:
     """Candidate ``i`` if the head can reach it: an IK solution (the best-ranked one for MV, else the first
     found) and its pre-grasp collision-free and the motion profile's joint-limit margin inside the
-    limits (the planner refuses goals nearer); else None."""
+    limits (the planner refuses goals nearer), and the straight approach between them; else None."""
     margin = profile.joint_limit_margin
-    roll, tilt = candidate_params()[i]
-    X_WG = handle_grasp(X_WH, roll=roll, tilt=tilt)
+    params = candidate_params(pitches)[i]
+    X_WG = handle_grasp(X_WH, *params)
     try:
-        sols = solve_ik(scene.robot, X_WG, config=replace(GRASP_IK, seed=seed), rank=ranked)
+        sols = solve_ik(scene.robot, X_WG, config=GRASP_IK, rank=ranked)
     except NoIKSolution:
         return None
     for sol in sols:
@@ -81,8 +96,13 @@ def reach(scene: PlanningScene, profile: PlannerProfile, X_WH: pin.SE3, allowed:
             q_pre = pregrasp(scene, profile, X_WG, sol.q)
         except NoIKSolution:
             continue
-        if _usable(scene, q_pre, margin, frozenset()):
-            return GraspCandidate(i, roll, tilt, X_WG, sol.q, q_pre)
+        if not _usable(scene, q_pre, margin, frozenset()):
+            continue
+        try:
+            line = approach_path(scene, q_pre, X_WG, profile, allowed)
+        except ApproachBlocked:
+            continue
+        return GraspCandidate(i, params, X_WG, line[-1], q_pre)
     return None
 
 

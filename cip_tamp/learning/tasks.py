@@ -35,6 +35,7 @@ class Task:
     precondition: tuple[str, ...] = ("(not (open ?o))",)
     horizon: int = 100
     preset_open: tuple[str, ...] = ()  # parts set open at reset (the skill's precondition, e.g. the door)
+    grasp_pitches: tuple[float, ...] = (0.0,)  # rad along the bar, see learning.grasps.candidate_params
 
     def __post_init__(self) -> None:
         require(self.horizon >= 10, "horizon", "expected at least 10 control steps")
@@ -74,14 +75,17 @@ class Ablation:
                 "IK ranking and UCB need a grasp start")
 
 
+# The doors' (and the kitchen drawer's) handles are met from 0.3 rad above as well as level: for the
+# Panda's wrist a hand pointing forward and down is far from its joint limits where a level one is near
+# them (the expert opens the paper door from the best pitched grasp in 10 of 10 scenes).
 TASKS: dict[str, Task] = {t.name: t for t in (
-    Task("door", "door", "door1", "open_door", "door"),
+    Task("door", "door", "door1", "open_door", "door", grasp_pitches=(0.0, 0.3)),
     Task("drawer", "drawer", "drawer1", "open_drawer", "drawer"),
     Task("slide", "slide", "slide1", "push_slide", "slide"),
     Task("lever", "lever", "lever1", "pull_lever", "lever"),
-    Task("open_door", "kitchen", "door1", "open_door", "door"),
+    Task("open_door", "kitchen", "door1", "open_door", "door", grasp_pitches=(0.0, 0.3)),
     Task("open_drawer", "kitchen", "drawer1", "open_drawer", "drawer", ("(not (open ?o))", BLOCKERS_OPEN),
-         preset_open=("door1",)),
+         preset_open=("door1",), grasp_pitches=(0.0, 0.3)),
 )}
 
 ABLATIONS: dict[str, Ablation] = {a.name: a for a in (

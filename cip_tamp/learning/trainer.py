@@ -61,7 +61,8 @@ class TrainArgs:
     pretrain_updates: int = 1000  # critic + plain-BC updates on the demonstrations before the first episode
     bc_warmup_steps: int = 500  # env steps with plain BC (no RL term, no Q-filter) while the critic learns
     demo_noise: float = 0.1  # σ of the noise executed on top of the expert's action (the clean one is cloned)
-    demo_tries: int = 30  # expert episodes tried at most to collect the ablation's demonstrations
+    demos: int = -1  # expert demonstrations to collect (-1: the ablation's own count, 10 for *_bc)
+    demo_tries: int = 30  # expert episodes tried at most per 10 demonstrations wanted
     exploration_noise: float = 0.1
     batch_size: int = 256
     demo_batch_size: int = 64
@@ -75,6 +76,7 @@ class TrainArgs:
         task(self.task), ablation(self.ablation)
         for name in ("episodes", "eval_every", "eval_episodes", "checkpoint_every", "batch_size", "threads"):
             require(getattr(self, name) >= 1, name, "expected at least 1")
+        require(self.demos >= -1, "demos", "expected -1 (the ablation's count) or a count")
         require(self.eval_every % self.checkpoint_every == 0, "eval_every",
                 f"expected a multiple of checkpoint_every ({self.checkpoint_every})")
 
@@ -145,7 +147,8 @@ class Trainer:
         obs_dim, act_dim = len(OBSERVATION_NAMES), len(ACTION_NAMES)
         self.agent = TD3(obs_dim, act_dim, args.td3)
         self.buffer = ReplayBuffer(obs_dim, act_dim, args.buffer_size)
-        self.demo = ReplayBuffer(obs_dim, act_dim, max(1, 10 * self.task.horizon * self.ablation.demos))
+        self.demos_wanted = self.ablation.demos if args.demos < 0 else args.demos
+        self.demo = ReplayBuffer(obs_dim, act_dim, max(1, 10 * self.task.horizon * self.demos_wanted))
         self.rng = np.random.default_rng(args.seed)
         self.state = RunState()
         self.env: CipEnv | None = None
@@ -188,7 +191,8 @@ class Trainer:
         env = self._fresh_env()
         expert = ArticulationExpert(env)
         tries = 0
-        while self.state.demos < self.ablation.demos and tries < self.args.demo_tries:
+        max_tries = self.args.demo_tries * max(1, self.demos_wanted) // 10
+        while self.state.demos < self.demos_wanted and tries < max_tries:
             steps: list[tuple] = []
             obs, _ = env.reset(seed=episode_seed(self.args.seed, -1 - tries))
             tries += 1
@@ -250,7 +254,7 @@ class Trainer:
         self.out.mkdir(parents=True, exist_ok=True)
         write_bytes(self.out / RUN_JSON, json.dumps(to_dict(args), indent=1).encode())
         t0 = time.perf_counter()
-        if self.state.episode == 0 and self.state.demos < self.ablation.demos and not self.state.episodes:
+        if self.state.episode == 0 and self.state.demos < self.demos_wanted and not self.state.episodes:
             self._collect_demos()
         self._fresh_env()
         bar = tqdm(total=args.episodes, initial=self.state.episode, disable=not args.progress,
