@@ -5,10 +5,13 @@
 #
 # Choices, and why:
 # - Reach: the carcass front sits 0.60-0.70 m in front of the robot (the door's outer face 2 cm
-#   nearer), its base 0.15-0.20 m high so both handles are at 0.39-0.45 m, near shoulder height
-#   (0.33 m). Found here: a horizontal grasp aimed straight along the line from the robot base needs
-#   panda_joint6 ~ q2 - q4 + pi/2, past its 3.75 rad limit at these distances, so grasps must come in
-#   obliquely (turned about the grip axis); tests/test_scene.py checks every handle with such grasps.
+#   nearer), its base 0.30-0.35 m high so both handles are at 0.54-0.60 m, about 0.25 m above the
+#   shoulder (0.33 m), where a hand pointing forward and a little down keeps the wrist off its limits.
+#   Found here: with the base at 0.15-0.20 m (handles at 0.39-0.45 m) the motion planner found a head
+#   to a drawer grasp (the door open) in 6 of 15 scenes, at 0.30-0.35 m in 13 of 15; a horizontal
+#   grasp aimed straight along the line from the robot base needs panda_joint6 ~ q2 - q4 + pi/2, past
+#   its 3.75 rad limit at these distances, so grasps come in obliquely (turned about the grip axis)
+#   or from above; tests/test_scene.py checks every handle with such grasps.
 # - Hinge on the RIGHT (-y), with the cabinet on the robot's right (y = -0.20..-0.10): the door swings
 #   out to the right edge of the workspace (open, it lies along x at y ~ -0.3), away from the arm and
 #   from the robot's mid-line, instead of into the space in front of the base that the forearm sweeps
@@ -26,7 +29,7 @@ name: kitchen
 description: Cabinet with a hinged door (door1) in front of a drawer (drawer1); the door must open first.
 objects:
   - name: cabinet1
-    pose: {x: [0.60, 0.70], y: [-0.20, -0.10], z: [0.15, 0.20], yaw_deg: [-10.0, 10.0]}
+    pose: {x: [0.60, 0.70], y: [-0.20, -0.10], z: [0.30, 0.35], yaw_deg: [-10.0, 10.0]}
     cabinet:
       width: 0.30
       height: 0.30

@@ -93,14 +93,14 @@ components:
     ablation: cip_bc
     episodes: 50
     seed: 0
-    env_steps: 1682
-    demonstrations: 6
-    eval_success_rate: 0.7
-    wall_time_s: 203.18
+    env_steps: 2382
+    demonstrations: 40
+    eval_success_rate: 1.0
+    wall_time_s: 205.42
 files:
   policy:
     path: policy.safetensors
-    sha256: 7b995d294ca28473df1d537ac12dd70a61669b001a1ea49ca16bc1e3f148374c
+    sha256: 172b7bdc079017a8dbc13bf6785840d04f15ffa560150b313c545a52efbfd6e5
     tensors:
       net.0.weight:
       - 256
@@ -119,6 +119,6 @@ files:
       - 13
   initiation:
     path: initiation.json
-    sha256: 25dda36a70b4d2e559808ef1693a6ee0e2ffaf013b2b9f371f08417d11f688e2
+    sha256: 4270386d5d8e464a6f3a987e849f1144877bc867747d3d9ec16640d9f7bea8e6
     tensors: {}
 format: 1

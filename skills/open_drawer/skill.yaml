@@ -94,14 +94,14 @@ components:
     ablation: cip_bc
     episodes: 50
     seed: 0
-    env_steps: 1356
-    demonstrations: 10
+    env_steps: 1354
+    demonstrations: 40
     eval_success_rate: 1.0
-    wall_time_s: 378.47
+    wall_time_s: 172.44
 files:
   policy:
     path: policy.safetensors
-    sha256: 765b81a1ef8a252b7c5d38c068ed94faef3283e0126de508310ff1fd92da692f
+    sha256: e15aefced6a0403c99c56c533c35e3caa3c246870a994c118178a1884c388d5d
     tensors:
       net.0.weight:
       - 256
@@ -120,6 +120,6 @@ files:
       - 13
   initiation:
     path: initiation.json
-    sha256: fed2622f88881389abf1aa902bc8e5b309a140ebadd146d2442551471b40af1f
+    sha256: d69179f667ff1e1a8c8dcda98ecc25239ba3389895f53d3a5e4f1851fba931e7
     tensors: {}
 format: 1
