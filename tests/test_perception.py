@@ -94,3 +94,27 @@ def test_merged_cloud_lies_on_the_handle_and_candidates_are_clear_of_it(door, gr
         p_G = (cloud.points - c.X_WG.translation) @ c.X_WG.rotation
         assert gripper.in_closing_region(p_G).sum() >= CandidateConfig().min_points
         assert 0 < c.width < gripper.max_width
+
+
+def test_views_see_the_kitchen_drawer_handle_past_the_arm_and_the_open_door():
+    """The two views are clear of the arm at home and the open door, one each side of the handle, so
+    the merged cloud shows both sides of the bar and its grasps survive the antipodal test."""
+    from cip_tamp.cip.grasp_search import find_grasps
+    from cip_tamp.control import ControlLoop
+    from cip_tamp.motion import PlanningScene, load_profile
+
+    with World.from_domain("kitchen", seed=8) as world:
+        _, door = world.scene.part("door1")
+        world.set_object_joint("door1", door.closed + 0.85 * (door.open - door.closed))
+        body = world.object("cabinet1")
+        handle = body.index.link("drawer1_handle")
+        cams = world.views_of("cabinet1", "drawer1_handle")
+        for cam in cams:
+            hit = p.rayTest(cam.eye, cam.target, physicsClientId=world.client)[0]
+            assert (hit[0], hit[1]) == (body.body, handle), cam.eye
+        offsets = [np.asarray(c.eye) - np.asarray(c.target) for c in cams]
+        R_WO = world.scene.object("cabinet1").X_WO.rotation
+        assert (R_WO.T @ offsets[0])[1] < 0 < (R_WO.T @ offsets[1])[1]  # one right, one left of the handle
+        scene = PlanningScene(ControlLoop(world).model, world.scene, load_profile().collision,
+                              {n: o.joint_positions() for n, o in world.objects.items()})
+        assert len(find_grasps(world, scene, "drawer1").reachable) >= 3
