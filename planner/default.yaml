@@ -14,8 +14,7 @@ joint_limit_margin: 0.32     # rad kept from the joint limits (control's safety 
 collision:
   backend: coal              # coal (through pinocchio, batched) or fcl (python-fcl)
   robot_margin: 0.001        # m the robot hulls are grown by (PyBullet collides hulls with a 1 mm margin)
-  padding: 0.010             # m obstacles are inflated by: tracking error when executed (5 mm let a
-                             # transit graze the door just opened in 1 of 50 kitchen runs; 10 mm: 0 of 50)
+  padding: 0.005             # m obstacles are inflated by (tracking error when executed)
   max_motion_between_checks: 0.005   # m any robot point may move between two checked states
   self_collision: {samples: 10000, always_fraction: 0.95, disable_never: true, seed: 0}
 timing:

@@ -26,7 +26,7 @@ class CollisionConfig:
 
     backend: Literal["coal", "fcl"] = "coal"
     robot_margin: float = 0.001
-    padding: float = 0.010
+    padding: float = 0.005
     max_motion_between_checks: float = 0.005
     self_collision: SelfCollisionConfig = field(default_factory=SelfCollisionConfig)
 

@@ -39,6 +39,7 @@ from cip_tamp.motion import (
 )
 from cip_tamp.motion.execute import ExecutionReport, execute, execute_head, open_gripper
 from cip_tamp.pddl import And, Formula, Not
+from cip_tamp.perception import PerceptionError
 from cip_tamp.schema import require
 from cip_tamp.tamp.domain import PlanningDomain
 from cip_tamp.tamp.grounding import GroundedState, evaluate, ground
@@ -163,7 +164,9 @@ class Executor:
             attempt.success = result.verdict.success
             attempt.reason, attempt.detail = result.verdict.reason.value, result.verdict.detail
             attempt.opened_fraction = result.fraction
-        self._retreat(allowed, seed)
+        # the fingers may rest against the part itself (a door's panel) when π stops: the retreat may
+        # leave it (a finger within the planner's padding of the panel refused every retreat)
+        self._retreat(allowed | {f"{obj.name}/{pt.link}"}, seed)
         attempt.execution_s = time.perf_counter() - t1
         return attempt
 
@@ -242,7 +245,10 @@ class Executor:
                 return ranked, reach.rejected
             # None of the skill's own grasps is (or is any longer) usable here: perceive new ones, which
             # π has not trained from -- a fallback, ranked by reachability.
-        search = find_grasps(self.world, self.planning_scene, part)
+        try:
+            search = find_grasps(self.world, self.planning_scene, part)
+        except PerceptionError as err:  # e.g. the arm hides the part from every view: nothing to rank
+            return [], {"perception": str(err)}
         ranked = [Candidate(r, ("perceived", _rounded(search.grasps[r.index].features())), r.score)
                   for r in search.reachable]
         ranked = [c for c in ranked if c.key not in tried]
