@@ -32,8 +32,10 @@ from cip_tamp.motion import (
     MotionPlanningError,
     PlanningScene,
     TailPlan,
+    Trajectory,
     load_profile,
     plan_head,
+    plan_joint_path,
     plan_tail,
     time_parameterize,
 )
@@ -324,14 +326,26 @@ class Executor:
         if self._last_tail is None:
             self._sync()
             self._step_clear()
+            q_now = self.world.arm_state()[0]
             try:
-                self._last_tail = plan_tail(self.planning_scene, self.world.arm_state()[0], self.profile, seed=seed)
-            except MotionPlanningError:
-                return False
-            self._record([execute(self.loop, self._last_tail.retreat, "retreat")])
+                self._last_tail = plan_tail(self.planning_scene, q_now, self.profile, seed=seed)
+                self._record([execute(self.loop, self._last_tail.retreat, "retreat")])
+            except MotionPlanningError:  # the hand has backed off already: a transit home will do
+                try:
+                    home = np.asarray(self.world.robot.spec.home, dtype=float)
+                    path = plan_joint_path(self.planning_scene, q_now, home, self.profile, seed)
+                except MotionPlanningError:
+                    return False
+                self._record([execute(self.loop, self._timed(path.waypoints), "transit")])
+                return True
         self._record([execute(self.loop, self._last_tail.transit, "transit")])
         self._last_tail = None
         return True
+
+    def _timed(self, waypoints: np.ndarray) -> Trajectory:
+        limits, timing = self.world.robot.spec.limits, self.profile.timing
+        return time_parameterize(waypoints, np.asarray(limits.velocity) * timing.velocity_scale,
+                                 np.asarray(limits.acceleration or limits.velocity) * timing.acceleration_scale)
 
     def _step_clear(self, step: float = 0.1, tries: int = 20) -> None:
         """If the planning scene calls the arm's configuration colliding (a contact phase can end with
