@@ -75,12 +75,12 @@ class Ablation:
                 "IK ranking and UCB need a grasp start")
 
 
-# The doors' (and the kitchen drawer's) handles are met from 0.3 rad above as well as level: for the
-# Panda's wrist a hand pointing forward and down is far from its joint limits where a level one is near
-# them (the expert opens the paper door from the best pitched grasp in 10 of 10 scenes).
+# Door and drawer handles are met from 0.3 rad above as well as level: for the Panda's wrist a hand
+# pointing forward and down is far from its joint limits where a level one is near them (the expert
+# opens the paper door from the best pitched grasp in 10 of 10 scenes, the raised drawer in 8 of 8).
 TASKS: dict[str, Task] = {t.name: t for t in (
     Task("door", "door", "door1", "open_door", "door", grasp_pitches=(0.0, 0.3)),
-    Task("drawer", "drawer", "drawer1", "open_drawer", "drawer"),
+    Task("drawer", "drawer", "drawer1", "open_drawer", "drawer", grasp_pitches=(0.0, 0.3)),
     Task("slide", "slide", "slide1", "push_slide", "slide"),
     Task("lever", "lever", "lever1", "pull_lever", "lever"),
     Task("open_door", "kitchen", "door1", "open_door", "door", grasp_pitches=(0.0, 0.3)),

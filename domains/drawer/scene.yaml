@@ -4,7 +4,7 @@ name: drawer
 description: A cabinet with one drawer (drawer1).
 objects:
   - name: cabinet1
-    pose: {x: [0.60, 0.70], y: [-0.20, -0.10], z: [0.15, 0.20], yaw_deg: [-10.0, 10.0]}
+    pose: {x: [0.60, 0.70], y: [-0.20, -0.10], z: [0.30, 0.35], yaw_deg: [-10.0, 10.0]}
     cabinet:
       width: 0.30
       height: 0.30

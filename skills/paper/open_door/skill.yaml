@@ -93,14 +93,14 @@ components:
     ablation: cip_bc
     episodes: 50
     seed: 0
-    env_steps: 1204
-    demonstrations: 8
-    eval_success_rate: 0.8
-    wall_time_s: 180.65
+    env_steps: 2039
+    demonstrations: 10
+    eval_success_rate: 0.9
+    wall_time_s: 116.95
 files:
   policy:
     path: policy.safetensors
-    sha256: 43baf2b701e4ad02df8e026a5d1412caf813d9beab7393067eefe3f2ece06212
+    sha256: f96b1420ee1586a5cd0f4f5095584ef7ccd726a17bbcc8c6cafcdc1d40c3d622
     tensors:
       net.0.weight:
       - 256
@@ -119,6 +119,6 @@ files:
       - 13
   initiation:
     path: initiation.json
-    sha256: 242a7c9926dc3e25af18a125b6cd2a42558aeed3ddd8d554d5c171c82a960be6
+    sha256: 7fe089329013761454f4c9723b09b9e6dcaf96f67fb7bd823ef7bf235545d12f
     tensors: {}
 format: 1

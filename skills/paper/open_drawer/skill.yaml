@@ -93,14 +93,14 @@ components:
     ablation: cip_bc
     episodes: 50
     seed: 0
-    env_steps: 1348
+    env_steps: 1336
     demonstrations: 10
     eval_success_rate: 1.0
-    wall_time_s: 233.29
+    wall_time_s: 131.54
 files:
   policy:
     path: policy.safetensors
-    sha256: 34be0389002c6b07ed9b8a407f0ce67a8cc0506beb641f656eef919c55f67b8f
+    sha256: 4d50766df9d6e20a0a777ad7864ae9548ace7879215400c519abd12a47a90bac
     tensors:
       net.0.weight:
       - 256
@@ -119,6 +119,6 @@ files:
       - 13
   initiation:
     path: initiation.json
-    sha256: fe0cd4dfe29c8c182a09fb75a4d65c5d12b7ed41c22b9f87f97f2c4e8c515764
+    sha256: a520e9e2e5030d132ea4e2e171a255bfb0329b41f1465a842d79440f1943c7a8
     tensors: {}
 format: 1

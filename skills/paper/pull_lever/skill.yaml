@@ -93,14 +93,14 @@ components:
     ablation: cip_bc
     episodes: 50
     seed: 0
-    env_steps: 859
+    env_steps: 835
     demonstrations: 10
     eval_success_rate: 1.0
-    wall_time_s: 63.72
+    wall_time_s: 126.74
 files:
   policy:
     path: policy.safetensors
-    sha256: 17b82296e791be1e43df030c6660c4c990246f8ae35680d77308aa0537ec3193
+    sha256: 2e7fe1ddb96f7a4c5f6fd94861d692f8e0dc26f8fa86a6bf64a942142f8954ff
     tensors:
       net.0.weight:
       - 256
@@ -119,6 +119,6 @@ files:
       - 13
   initiation:
     path: initiation.json
-    sha256: 35738065dd4acf44570b93fc1895235c1216064cf96ab97a66721ac39834d097
+    sha256: d2e8c36e14e8e4eb29c6d89107e260fd7f679313f9c878a0c67e154dcc8ddaca
     tensors: {}
 format: 1

@@ -93,14 +93,14 @@ components:
     ablation: cip_bc
     episodes: 50
     seed: 0
-    env_steps: 1113
+    env_steps: 1183
     demonstrations: 10
     eval_success_rate: 1.0
-    wall_time_s: 62.4
+    wall_time_s: 90.29
 files:
   policy:
     path: policy.safetensors
-    sha256: 39c8516cff77f2448ce3435f53dfe0704c32d08cbddc630dd563285cf0d759ba
+    sha256: 395af92407ec622246083dd67eddac00fabde8e9f61d875d219fdc2603f8ec37
     tensors:
       net.0.weight:
       - 256
@@ -119,6 +119,6 @@ files:
       - 13
   initiation:
     path: initiation.json
-    sha256: a7878f58ae9ec08f83d3b02f441275b89289e02f240655e1ef2a7c70f47a09ed
+    sha256: abf720d923f7b3bed5350c751c2b1f36452bd7ec7e7f8db4d9da325f9a3c54a6
     tensors: {}
 format: 1
