@@ -38,3 +38,13 @@ def test_unknown_benchmark_is_one_line_exit_2():
 def test_info_lists_robots():
     out = _cli("info")
     assert out.returncode == 0 and "panda" in out.stdout and "iiwa" in out.stdout
+
+
+@pytest.mark.parametrize("args, message", [
+    (("train", "--task", "door", "--demos", "-5"), "--demos: expected -1"),
+    (("evaluate", "--domain", "kitchen", "--goal", "(open drawer1)", "--max-grasps", "0"), "--max-grasps: expected at least 1"),
+])
+def test_an_option_value_out_of_range_is_one_line_exit_2(args, message, tmp_path):
+    out = _cli(*args, "--out", str(tmp_path / "x")) if args[0] == "train" else _cli(*args)
+    assert out.returncode == 2
+    assert out.stderr.count("\n") == 1 and message in out.stderr

@@ -14,6 +14,7 @@ import sys
 
 from cip_tamp import __version__
 from cip_tamp.errors import CipTampError
+from cip_tamp.schema import InvalidField
 
 # name → (summary, module in cip_tamp.cli with add_arguments(parser) and run(args) -> int)
 COMMANDS: dict[str, tuple[str, str]] = {
@@ -54,6 +55,9 @@ def main(argv: list[str] | None = None) -> int:
         return args.run(args)
     except CipTampError as err:
         print(f"cip-tamp {args.command}: error: {err}", file=sys.stderr)
+        return 2
+    except InvalidField as err:  # an option value a config dataclass refused (files name their own fields)
+        print(f"cip-tamp {args.command}: error: --{err.field.replace('_', '-')}: {err.problem}", file=sys.stderr)
         return 2
     except KeyboardInterrupt:
         print(f"cip-tamp {args.command}: interrupted", file=sys.stderr)
