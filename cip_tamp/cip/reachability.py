@@ -33,6 +33,12 @@ class ReachConfig:
         require(self.solutions >= 1, "solutions", "expected at least 1")
         require(self.iterations >= 1, "iterations", "expected at least 1")
 
+    @property
+    def ik(self) -> IKConfig:
+        """The IK settings these stand for."""
+        return IKConfig(max_iterations=self.iterations, restarts=self.restarts, solutions=self.solutions,
+                        seed=self.seed)
+
 
 class ReachableGrasp(NamedTuple):
     index: int  # into the grasp list given
@@ -55,8 +61,7 @@ def reachable_grasps(scene: PlanningScene, grasps: Sequence[ObjectGrasp], X_WO: 
 
     The planning scene must be synced to the objects' joint positions; the fingers are open there.
     """
-    ik = IKConfig(max_iterations=config.iterations, restarts=config.restarts, solutions=config.solutions,
-                  seed=config.seed)
+    ik = config.ik
     out, rejected = [], {"ik": 0, "collision": 0}
     for i, grasp in enumerate(grasps):
         X_WG = grasp.in_world(X_WO)

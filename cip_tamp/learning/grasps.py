@@ -24,7 +24,14 @@ import pinocchio as pin
 from cip_tamp.cip.grasps import ObjectGrasp
 from cip_tamp.cip.reachability import ReachConfig
 from cip_tamp.errors import CipTampError
-from cip_tamp.motion import ApproachBlocked, PlannerProfile, PlanningScene, approach_path, handle_grasp
+from cip_tamp.motion import (
+    ApproachBlocked,
+    PlannerProfile,
+    PlanningScene,
+    approach_path,
+    handle_grasp,
+    pregrasp_pose,
+)
 from cip_tamp.motion.ompl_planner import within_margin
 from cip_tamp.robot import IKConfig, NoIKSolution, solve_ik
 from cip_tamp.scene import Cylinder, Link
@@ -33,9 +40,7 @@ ROLLS = (0.0, math.pi)
 TILTS = (-0.4, 0.0, 0.4)  # rad about the bar; larger tilts put a fingertip into the door
 # The executor's reachability IK (same settings, seed and start, so the same ranked solutions): the
 # configuration a skill trains from is the one the executor's head is then asked to reach first.
-_REACH = ReachConfig()
-GRASP_IK = IKConfig(max_iterations=_REACH.iterations, restarts=_REACH.restarts, solutions=_REACH.solutions,
-                    seed=_REACH.seed)
+GRASP_IK = ReachConfig().ik
 
 
 GraspParams = tuple[float, float, float]  # roll, tilt, pitch (rad) of motion.handle_grasp
@@ -68,9 +73,7 @@ def object_grasps(handle: Link, pitches: tuple[float, ...] = (0.0,)) -> list[Obj
 
 def pregrasp(scene: PlanningScene, profile: PlannerProfile, X_WG: pin.SE3, q_grasp: np.ndarray) -> np.ndarray:
     """The pre-grasp on the grasp's IK branch: backed off along the approach axis, seeded from ``q_grasp``."""
-    axis = np.asarray(profile.approach.approach_axis, dtype=float)
-    X_WP = X_WG * pin.SE3(np.eye(3), -profile.approach.pre_grasp_distance * axis / np.linalg.norm(axis))
-    return solve_ik(scene.robot, X_WP, q_grasp, config=IKConfig(restarts=1, solutions=1))[0].q
+    return solve_ik(scene.robot, pregrasp_pose(X_WG, profile), q_grasp, config=IKConfig(restarts=1, solutions=1))[0].q
 
 
 def _usable(scene: PlanningScene, q: np.ndarray, margin: float, allowed: frozenset[str]) -> bool:
@@ -106,14 +109,20 @@ def reach(scene: PlanningScene, profile: PlannerProfile, X_WH: pin.SE3, allowed:
     return None
 
 
-def most_successful(successes: np.ndarray, tries: np.ndarray, available: list[int]) -> int:
-    """The arm with the best Laplace-smoothed success rate (s + 1) / (n + 2); ties to the most tried.
+def ranked_by_success(successes: np.ndarray, tries: np.ndarray, available: list[int]) -> list[int]:
+    """``available`` arms best first by Laplace-smoothed success rate (s + 1) / (n + 2); ties to the most
+    tried, then the lowest index.
 
     Why not the initiation classifier's ranking for evaluation: with tens of outcomes its logistic fit
     over grasp features extrapolates -- it ranked a never-tried grasp first (0.42) over the one that had
     succeeded 9 times -- and its features fold the two wrist rolls together."""
     rate = (np.asarray(successes, float) + 1.0) / (np.asarray(tries, float) + 2.0)
-    return max(available, key=lambda i: (rate[i], tries[i], -i))
+    return sorted(available, key=lambda i: (-rate[i], -tries[i], i))
+
+
+def most_successful(successes: np.ndarray, tries: np.ndarray, available: list[int]) -> int:
+    """The first of :func:`ranked_by_success`."""
+    return ranked_by_success(successes, tries, available)[0]
 
 
 def choose_reachable(choose: Callable[[list[int]], int], reachable: Callable[[int], GraspCandidate | None],

@@ -1,6 +1,15 @@
 """Motion: the planning scene (pinocchio + coal / python-fcl), OMPL planning, timing, head and tail."""
 
-from cip_tamp.motion.approach import HeadPlan, TailPlan, approach_path, handle_grasp, plan_head, plan_tail
+from cip_tamp.motion.approach import (
+    HeadPlan,
+    TailPlan,
+    approach_path,
+    handle_grasp,
+    plan_head,
+    plan_tail,
+    pregrasp_pose,
+    time_path,
+)
 from cip_tamp.motion.errors import (
     ApproachBlocked,
     Evidence,
@@ -21,5 +30,6 @@ __all__ = [
     "ApproachBlocked", "DisabledPairs", "Evidence", "GoalInCollision", "GoalUnreachable", "HeadPlan", "JointPath",
     "MotionPlanningError", "OutsideJointLimits", "PlannerProfile", "PlanningScene", "PlanningTimeout", "SelfCollisionConfig",
     "StartInCollision", "TailPlan", "Trajectory", "approach_path", "available_profiles", "disabled_pairs",
-    "handle_grasp", "load_profile", "plan_head", "plan_joint_path", "plan_tail", "time_parameterize",
+    "handle_grasp", "load_profile", "plan_head", "plan_joint_path", "plan_tail", "pregrasp_pose", "time_parameterize",
+    "time_path",
 ]

@@ -66,7 +66,8 @@ def handle_grasp(X_WH: pin.SE3, roll: float = 0.0, tilt: float = 0.0, pitch: flo
             * pin.SE3(pin.utils.rpyToMatrix(0.0, 0.0, roll), np.zeros(3)))
 
 
-def _time(scene: PlanningScene, profile: PlannerProfile, waypoints: np.ndarray) -> Trajectory:
+def time_path(scene: PlanningScene, profile: PlannerProfile, waypoints: np.ndarray) -> Trajectory:
+    """Joint waypoints timed at the profile's fractions of the robot's velocity and acceleration limits."""
     limits = scene.robot.spec.limits
     acc = np.asarray(limits.acceleration or limits.velocity) * profile.timing.acceleration_scale
     return time_parameterize(waypoints, np.asarray(limits.velocity) * profile.timing.velocity_scale, acc)
@@ -75,6 +76,11 @@ def _time(scene: PlanningScene, profile: PlannerProfile, waypoints: np.ndarray) 
 def _axis(profile: PlannerProfile) -> np.ndarray:
     a = np.asarray(profile.approach.approach_axis, dtype=float)
     return a / np.linalg.norm(a)
+
+
+def pregrasp_pose(X_WG: pin.SE3, profile: PlannerProfile) -> pin.SE3:
+    """The grasp backed off by the profile's pre-grasp distance along its approach axis."""
+    return X_WG * pin.SE3(np.eye(3), -profile.approach.pre_grasp_distance * _axis(profile))
 
 
 def _inside(robot: RobotModel, margin: float) -> RobotModel:
@@ -127,9 +133,9 @@ def approach_path(scene: PlanningScene, q_pregrasp: np.ndarray, X_WG: pin.SE3, p
 
     Why public: training starts must be grasps the executor's head can reach the same way."""
     d = profile.approach.pre_grasp_distance * _axis(profile)
-    X_WP = X_WG * pin.SE3(np.eye(3), -d)
     evidence = Evidence(np.asarray(q_pregrasp, dtype=float), X_WG, "approach", "not run", 0.0, 0)
-    return _cartesian_line(scene, np.asarray(q_pregrasp, dtype=float), X_WP, d, profile, allowed_contact, evidence)
+    return _cartesian_line(scene, np.asarray(q_pregrasp, dtype=float), pregrasp_pose(X_WG, profile), d, profile,
+                           allowed_contact, evidence)
 
 
 def _ik_candidates(scene: PlanningScene, targets: Sequence[pin.SE3], q_seed: np.ndarray, profile: PlannerProfile,
@@ -185,7 +191,7 @@ def plan_head(scene: PlanningScene, q_current: np.ndarray, X_WG: pin.SE3 | Seque
     q_current = np.asarray(q_current, dtype=float)
     grasps = [X_WG] if isinstance(X_WG, pin.SE3) else list(X_WG)
     d = profile.approach.pre_grasp_distance * _axis(profile)
-    pregrasps = [X * pin.SE3(np.eye(3), -d) for X in grasps]
+    pregrasps = [pregrasp_pose(X, profile) for X in grasps]
 
     def evidence(check: str, status: str = "not run", pairs: tuple = ()) -> Evidence:
         return Evidence(q_current, X_WG, check, status, time.perf_counter() - t0, seed, pairs)
@@ -202,7 +208,7 @@ def plan_head(scene: PlanningScene, q_current: np.ndarray, X_WG: pin.SE3 | Seque
         except (ApproachBlocked, GoalInCollision) as err:  # this IK branch is unusable: try the next
             failure = err
             continue
-        return HeadPlan(_time(scene, profile, path.waypoints), _time(scene, profile, line), path, sol.q, line[-1],
+        return HeadPlan(time_path(scene, profile, path.waypoints), time_path(scene, profile, line), path, sol.q, line[-1],
                         grasps[i])
     assert failure is not None
     raise failure
@@ -223,7 +229,7 @@ def plan_tail(scene: PlanningScene, q_grasp: np.ndarray, profile: PlannerProfile
     q_end = retreat[-1]
     if next_grasp is not None:
         head = plan_head(scene, q_end, next_grasp, profile, next_allowed_contact, seed)
-        return TailPlan(_time(scene, profile, retreat), head.transit, head.q_pregrasp, head)
+        return TailPlan(time_path(scene, profile, retreat), head.transit, head.q_pregrasp, head)
     home = np.asarray(scene.robot.spec.home if q_home is None else q_home, dtype=float)
     path = plan_joint_path(scene, q_end, home, profile, seed)
-    return TailPlan(_time(scene, profile, retreat), _time(scene, profile, path.waypoints), home)
+    return TailPlan(time_path(scene, profile, retreat), time_path(scene, profile, path.waypoints), home)

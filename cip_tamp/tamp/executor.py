@@ -26,18 +26,18 @@ from cip_tamp.cip.reachability import ReachableGrasp, reachable_grasps
 from cip_tamp.cip.runner import PolicyPhase, run_policy
 from cip_tamp.control import ControlLoop, FailureConfig, encode_action
 from cip_tamp.errors import CipTampError
-from cip_tamp.learning.grasps import most_successful
+from cip_tamp.learning.grasps import ranked_by_success
 from cip_tamp.motion import (
     HeadPlan,
     MotionPlanningError,
     PlanningScene,
     TailPlan,
-    Trajectory,
     load_profile,
     plan_head,
     plan_joint_path,
     plan_tail,
     time_parameterize,
+    time_path,
 )
 from cip_tamp.motion.execute import ExecutionReport, execute, execute_head, open_gripper
 from cip_tamp.pddl import And, Formula, Not
@@ -233,16 +233,9 @@ class Executor:
             home = np.asarray(self.world.robot.spec.home, dtype=float)  # the head finds its own IK branch
             reach = reachable_grasps(self.planning_scene, initiation.grasps, X_WO, q_start=home)
             by_index = {r.index: r for r in reach.reachable if ("skill", r.index) not in tried}
-            tries = np.zeros(len(initiation.grasps))
-            wins = np.zeros(len(initiation.grasps))
-            for o in initiation.outcomes:
-                tries[o.grasp] += 1
-                wins[o.grasp] += o.success
-            ranked, left = [], list(by_index)
-            while left:
-                best = most_successful(wins, tries, left)
-                left.remove(best)
-                ranked.append(Candidate(by_index[best], ("skill", best), (wins[best] + 1) / (tries[best] + 2)))
+            wins, tries = initiation.bandit.successes, initiation.bandit.tries
+            ranked = [Candidate(by_index[i], ("skill", i), (wins[i] + 1) / (tries[i] + 2))
+                      for i in ranked_by_success(wins, tries, list(by_index))]
             if ranked:
                 return ranked, reach.rejected
             # None of the skill's own grasps is (or is any longer) usable here: perceive new ones, which
@@ -336,16 +329,12 @@ class Executor:
                     path = plan_joint_path(self.planning_scene, q_now, home, self.profile, seed)
                 except MotionPlanningError:
                     return False
-                self._record([execute(self.loop, self._timed(path.waypoints), "transit")])
+                self._record([execute(self.loop, time_path(self.planning_scene, self.profile, path.waypoints),
+                                      "transit")])
                 return True
         self._record([execute(self.loop, self._last_tail.transit, "transit")])
         self._last_tail = None
         return True
-
-    def _timed(self, waypoints: np.ndarray) -> Trajectory:
-        limits, timing = self.world.robot.spec.limits, self.profile.timing
-        return time_parameterize(waypoints, np.asarray(limits.velocity) * timing.velocity_scale,
-                                 np.asarray(limits.acceleration or limits.velocity) * timing.acceleration_scale)
 
     def _step_clear(self, step: float = 0.1, tries: int = 20) -> None:
         """If the planning scene calls the arm's configuration colliding (a contact phase can end with

@@ -233,14 +233,14 @@ class World:
         it: on each side the first of :data:`VIEW_OFFSETS` whose line of sight to the link's origin is
         not blocked by anything else (the preferred one if all are)."""
         o = self.object(obj)
+        seen = (o.body, o.index.link(link))  # a ray that first hits the link itself is clear
         target = self.link_pose(obj, link).translation
         R_WO = self.scene.object(obj).X_WO.rotation
         cams = []
         for offsets in VIEW_OFFSETS:
             eyes = [target + distance * R_WO @ (np.array(d) / np.linalg.norm(d)) for d in offsets]
             hits = p.rayTestBatch([tuple(e) for e in eyes], [tuple(target)] * len(eyes), physicsClientId=self.client)
-            clear = [e for e, h in zip(eyes, hits, strict=True)
-                     if h[0] < 0 or (h[0] == o.body and h[1] == o.index.link(link))]
+            clear = [e for e, h in zip(eyes, hits, strict=True) if h[0] < 0 or (h[0], h[1]) == seen]
             cams.append(CameraSpec(tuple((clear or eyes)[0]), tuple(target), width=width, height=height))
         return cams
 
