@@ -16,6 +16,10 @@ left when braking at half its torque, so a fast joint is caught while it can sti
   joint it recovers without disturbing the task.
 * ``d < σ2``: a direct restoring PD on that joint overrides its acceleration (it does move the TCP)
   and stays on until the joint is back past ``σ1`` (hysteresis, so it does not chatter at σ2).
+  Meanwhile the task waits and the other joints brake (the restoring PD's damping): with the hand
+  holding a handle the arm is a closed chain, and the task's torque on the *other* joints reached the
+  latched joint through the grasp (measured: a wrist driven from σ2 to B's 5° margin at 2 rad/s
+  while its 12 Nm braked). Braking, not zero torque: a free arm would coast (measured: 8 rad/s).
 
 Every intervention is counted in :class:`SafetyCounters` (per physics step in which it acted).
 ``enabled: false`` (the paper's "no safety" ablation) passes the controller's torque through.
@@ -187,14 +191,17 @@ class SafetyEnvelope:
         dist, away, near = np.array(dist_l), np.array(away_l), np.array(near_l)
         self._latched = np.array(self._latched_list)
         nullspace = NullSpace(command.J)
-        acc_task = np.dot(dyn.Minv, command.task)
-        acc_task = self._reroute(acc_task, near & (away * acc_task < 0.0), nullspace)
-        acc_task[self._latched] = 0.0
+        latched = self._latched.any()
+        if latched:  # σ2: the task waits, the arm brakes, until every latched joint is back past σ1
+            acc_task = np.where(self._latched, 0.0, -2.0 * np.sqrt(cfg.restoring_stiffness) * dq)
+        else:
+            acc_task = np.dot(dyn.Minv, command.task)
+            acc_task = self._reroute(acc_task, near & (away * acc_task < 0.0), nullspace)
         push = np.where(near, away * cfg.nullspace_stiffness * (cfg.sigma1 - dist)
                         - 2.0 * np.sqrt(cfg.nullspace_stiffness) * dq, 0.0)
         acc_safe = nullspace.project(push)
         self.counters.nullspace += 1
-        if self._latched.any():
+        if latched:
             k = cfg.restoring_stiffness
             restore = away * k * (cfg.sigma1 - dist) - 2.0 * np.sqrt(k) * dq
             acc_safe[self._latched] = restore[self._latched]
