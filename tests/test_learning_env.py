@@ -105,6 +105,28 @@ def test_the_expert_opens_the_door_from_the_grasp_training_settles_on():
     assert sum(outcomes) >= 2, outcomes
 
 
+@pytest.mark.slow
+def test_sigma_keeps_a_wrist_off_its_limit_while_the_hand_holds_the_handle():
+    """A saturated action, as an early actor sends, from the door's grasp 11: the held handle closes
+    the chain and the task's torque on the other joints used to drive joint 5 through σ2's restoring
+    torque to B's 5° margin (scenes 0, 2, 3). σ must stop it there."""
+    env = CipEnv("door", "cip", learn_initiation=False)
+    env.initiation.bandit.successes[11] = env.initiation.bandit.tries[11] = 1
+    action = np.array([-0.78, -0.7, 0.96, 0.66, -0.28, -0.94, -0.47, 0.1, 0.93, -0.95, 0.44, 0.92, 1.0])
+    try:
+        for scene in (0, 2, 3):
+            _, info = env.reset(options={"scene_seed": scene})
+            assert info["grasp"] == 11
+            for _ in range(40):
+                _, _, terminated, truncated, step = env.step(action)
+                if terminated or truncated:
+                    break
+            assert step["reason"] != "joint_limit", step["detail"]
+            assert env.loop.safety.counters.restoring > 0  # the wrist did reach σ2: σ was tested
+    finally:
+        env.close()
+
+
 def test_stable_baselines3_td3_trains_one_of_our_envs(tmp_path):
     from stable_baselines3 import TD3 as SB3TD3
 
