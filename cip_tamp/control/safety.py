@@ -16,10 +16,13 @@ left when braking at half its torque, so a fast joint is caught while it can sti
   joint it recovers without disturbing the task.
 * ``d < σ2``: a direct restoring PD on that joint overrides its acceleration (it does move the TCP)
   and stays on until the joint is back past ``σ1`` (hysteresis, so it does not chatter at σ2).
-  Meanwhile the task waits and the other joints brake (the restoring PD's damping): with the hand
+  While a latched joint still closes in on its limit the task yields, in proportion to that speed
+  (all of it at ``yield_speed``), to braking of the other joints (the PD's damping): with the hand
   holding a handle the arm is a closed chain, and the task's torque on the *other* joints reached the
   latched joint through the grasp (measured: a wrist driven from σ2 to B's 5° margin at 2 rad/s
-  while its 12 Nm braked). Braking, not zero torque: a free arm would coast (measured: 8 rad/s).
+  while its 12 Nm braked). Braking, not zero torque: a free arm coasted (measured: 8 rad/s). Once
+  the restoring torque wins, the task has its torque back: withholding it until σ1 stalled doors
+  whose opening passes a wrist near σ2 (eval success 0.9 → 0.7).
 
 Every intervention is counted in :class:`SafetyCounters` (per physics step in which it acted).
 ``enabled: false`` (the paper's "no safety" ablation) passes the controller's torque through.
@@ -48,6 +51,7 @@ class SafetyConfig:
     sigma2: float = 0.2  # rad from a limit: direct restoring torque
     nullspace_stiffness: float = 100.0  # 1/s²
     restoring_stiffness: float = 400.0  # 1/s²
+    yield_speed: float = 0.2  # rad/s: a latched joint closing in this fast leaves the task no torque
     nullspace_reach: float = 0.05  # (I − J⁺J)_jj below this: the null space cannot move joint j
 
     def __post_init__(self) -> None:
@@ -56,7 +60,7 @@ class SafetyConfig:
         require(self.sigma2 > 0, "sigma2", "expected a positive distance in rad")
         require(self.sigma1 > self.sigma2, "sigma1", f"expected sigma1 > sigma2 ({self.sigma2})")
         require(0 < self.nullspace_reach < 1, "nullspace_reach", "expected a number in (0, 1)")
-        for name in ("nullspace_stiffness", "restoring_stiffness"):
+        for name in ("nullspace_stiffness", "restoring_stiffness", "yield_speed"):
             require(getattr(self, name) > 0, name, "expected a positive number")
 
 
@@ -192,11 +196,14 @@ class SafetyEnvelope:
         self._latched = np.array(self._latched_list)
         nullspace = NullSpace(command.J)
         latched = self._latched.any()
-        if latched:  # σ2: the task waits, the arm brakes, until every latched joint is back past σ1
-            acc_task = np.where(self._latched, 0.0, -2.0 * np.sqrt(cfg.restoring_stiffness) * dq)
-        else:
-            acc_task = np.dot(dyn.Minv, command.task)
-            acc_task = self._reroute(acc_task, near & (away * acc_task < 0.0), nullspace)
+        acc_task = np.dot(dyn.Minv, command.task)
+        acc_task = self._reroute(acc_task, near & (away * acc_task < 0.0), nullspace)
+        if latched:  # σ2: the task yields to braking as far as a latched joint still closes in
+            closing = float(np.max(-away[self._latched] * dq[self._latched]))
+            keep = min(1.0, max(0.0, 1.0 - closing / cfg.yield_speed))
+            brake = -2.0 * np.sqrt(cfg.restoring_stiffness) * dq
+            acc_task = keep * acc_task + (1.0 - keep) * brake
+            acc_task[self._latched] = 0.0
         push = np.where(near, away * cfg.nullspace_stiffness * (cfg.sigma1 - dist)
                         - 2.0 * np.sqrt(cfg.nullspace_stiffness) * dq, 0.0)
         acc_safe = nullspace.project(push)

@@ -11,5 +11,6 @@ safety:
   sigma2: 0.2
   nullspace_stiffness: 100.0
   restoring_stiffness: 400.0
+  yield_speed: 0.2          # rad/s: past σ2, a joint still closing in this fast leaves the task no torque
 gripper: {contact_force: 0.5}
 joint_impedance: {stiffness: 400.0, damping_ratio: 1.0}
