@@ -93,14 +93,14 @@ components:
     ablation: cip_bc
     episodes: 50
     seed: 0
-    env_steps: 2382
+    env_steps: 2539
     demonstrations: 40
     eval_success_rate: 1.0
-    wall_time_s: 205.42
+    wall_time_s: 139.7
 files:
   policy:
     path: policy.safetensors
-    sha256: 172b7bdc079017a8dbc13bf6785840d04f15ffa560150b313c545a52efbfd6e5
+    sha256: 7d23447353a5f3caf12739e6ddcab30fb2717df6cfc682e2006346cd51598995
     tensors:
       net.0.weight:
       - 256
@@ -119,6 +119,6 @@ files:
       - 13
   initiation:
     path: initiation.json
-    sha256: 4270386d5d8e464a6f3a987e849f1144877bc867747d3d9ec16640d9f7bea8e6
+    sha256: a9d7692845539c746948f42d7a1536da15dd2b930ddcd0d96a3b88842497fa5d
     tensors: {}
 format: 1

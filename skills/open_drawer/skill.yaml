@@ -94,14 +94,14 @@ components:
     ablation: cip_bc
     episodes: 50
     seed: 0
-    env_steps: 1354
+    env_steps: 1356
     demonstrations: 40
     eval_success_rate: 1.0
-    wall_time_s: 172.44
+    wall_time_s: 102.96
 files:
   policy:
     path: policy.safetensors
-    sha256: e15aefced6a0403c99c56c533c35e3caa3c246870a994c118178a1884c388d5d
+    sha256: 314c18a05091c54d07ab22282539a3029d309849490982b1562daae70e92f392
     tensors:
       net.0.weight:
       - 256
@@ -120,6 +120,6 @@ files:
       - 13
   initiation:
     path: initiation.json
-    sha256: d69179f667ff1e1a8c8dcda98ecc25239ba3389895f53d3a5e4f1851fba931e7
+    sha256: 5c730aa418e13d7d224b6c11ca1480100971c131d7bb09daa5efc65a8e9b231c
     tensors: {}
 format: 1
