@@ -93,14 +93,14 @@ components:
     ablation: cip_bc
     episodes: 50
     seed: 0
-    env_steps: 2039
+    env_steps: 1766
     demonstrations: 10
     eval_success_rate: 0.9
-    wall_time_s: 116.95
+    wall_time_s: 137.69
 files:
   policy:
     path: policy.safetensors
-    sha256: f96b1420ee1586a5cd0f4f5095584ef7ccd726a17bbcc8c6cafcdc1d40c3d622
+    sha256: 327117fa4c74e4f690322caf462c280a9508c7c9641d7bc8cb9860da576866f1
     tensors:
       net.0.weight:
       - 256
@@ -119,6 +119,6 @@ files:
       - 13
   initiation:
     path: initiation.json
-    sha256: 7fe089329013761454f4c9723b09b9e6dcaf96f67fb7bd823ef7bf235545d12f
+    sha256: befb5743fa7bfa06ed9374a570a4426effb645fcc15aef0f85eeae3e4e6931de
     tensors: {}
 format: 1

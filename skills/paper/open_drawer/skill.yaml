@@ -93,14 +93,14 @@ components:
     ablation: cip_bc
     episodes: 50
     seed: 0
-    env_steps: 1336
+    env_steps: 1340
     demonstrations: 10
     eval_success_rate: 1.0
-    wall_time_s: 131.54
+    wall_time_s: 100.7
 files:
   policy:
     path: policy.safetensors
-    sha256: 4d50766df9d6e20a0a777ad7864ae9548ace7879215400c519abd12a47a90bac
+    sha256: 04437416191ccfa6853674e113292de60537f842bcf5709a532f0f9b427d50b3
     tensors:
       net.0.weight:
       - 256
@@ -119,6 +119,6 @@ files:
       - 13
   initiation:
     path: initiation.json
-    sha256: a520e9e2e5030d132ea4e2e171a255bfb0329b41f1465a842d79440f1943c7a8
+    sha256: 836b0a86b590aa5166a63dc928ef2c24577988ef83b486b9885b4f6c9c842642
     tensors: {}
 format: 1

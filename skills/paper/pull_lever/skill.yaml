@@ -93,14 +93,14 @@ components:
     ablation: cip_bc
     episodes: 50
     seed: 0
-    env_steps: 835
+    env_steps: 823
     demonstrations: 10
     eval_success_rate: 1.0
-    wall_time_s: 126.74
+    wall_time_s: 95.67
 files:
   policy:
     path: policy.safetensors
-    sha256: 2e7fe1ddb96f7a4c5f6fd94861d692f8e0dc26f8fa86a6bf64a942142f8954ff
+    sha256: 80105a0ca7fb5e4d80426561811236704f921c6695237ef49b3627b3ae0db365
     tensors:
       net.0.weight:
       - 256
@@ -119,6 +119,6 @@ files:
       - 13
   initiation:
     path: initiation.json
-    sha256: d2e8c36e14e8e4eb29c6d89107e260fd7f679313f9c878a0c67e154dcc8ddaca
+    sha256: 68f6d15283ce8c1dd5af566601defd8cea53935a6fbc89036b3e2273a493b24d
     tensors: {}
 format: 1

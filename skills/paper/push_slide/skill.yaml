@@ -93,14 +93,14 @@ components:
     ablation: cip_bc
     episodes: 50
     seed: 0
-    env_steps: 1183
+    env_steps: 1184
     demonstrations: 10
     eval_success_rate: 1.0
-    wall_time_s: 90.29
+    wall_time_s: 87.59
 files:
   policy:
     path: policy.safetensors
-    sha256: 395af92407ec622246083dd67eddac00fabde8e9f61d875d219fdc2603f8ec37
+    sha256: 2effe2c10a46a1a07599c68f5e9edc1a0afd014a1d7f17091877772e90e28b11
     tensors:
       net.0.weight:
       - 256
@@ -119,6 +119,6 @@ files:
       - 13
   initiation:
     path: initiation.json
-    sha256: abf720d923f7b3bed5350c751c2b1f36452bd7ec7e7f8db4d9da325f9a3c54a6
+    sha256: f3f9ffb25b91bdc48daffaf11114954bfe9dd76a5dbb69e053872599ca5dd948
     tensors: {}
 format: 1
