@@ -157,12 +157,14 @@ class Trainer:
 
     # ---- checkpoints -----------------------------------------------------------------------------
     def _checkpoint(self) -> None:
+        """The CSVs first, the checkpoint last: a run killed in between resumes from the older
+        checkpoint, which rewrites them, and a checkpoint on disk always has its CSVs beside it."""
+        _write_csv(self.out / EPISODES, self.state.episodes)
+        _write_csv(self.out / METRICS, self.state.metrics)
         self.state.rng = self.rng.bit_generator.state
         buffers = {"replay": self.buffer.state(), "demo": self.demo.state()}
         save_checkpoint(self.out, self.agent.state_dict(), buffers, dataclasses.asdict(self.state),
                         torch.get_rng_state())
-        _write_csv(self.out / EPISODES, self.state.episodes)
-        _write_csv(self.out / METRICS, self.state.metrics)
 
     def _restore(self) -> None:
         agent, buffers, meta, torch_rng = load_checkpoint(self.out)
