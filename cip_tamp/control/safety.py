@@ -198,19 +198,19 @@ class SafetyEnvelope:
         latched = self._latched.any()
         acc_task = np.dot(dyn.Minv, command.task)
         acc_task = self._reroute(acc_task, near & (away * acc_task < 0.0), nullspace)
+        k = cfg.restoring_stiffness
+        damping = 2.0 * np.sqrt(k)  # the restoring PD's, critical
         if latched:  # σ2: the task yields to braking as far as a latched joint still closes in
             closing = float(np.max(-away[self._latched] * dq[self._latched]))
             keep = min(1.0, max(0.0, 1.0 - closing / cfg.yield_speed))
-            brake = -2.0 * np.sqrt(cfg.restoring_stiffness) * dq
-            acc_task = keep * acc_task + (1.0 - keep) * brake
+            acc_task = keep * acc_task + (1.0 - keep) * (-damping * dq)
             acc_task[self._latched] = 0.0
         push = np.where(near, away * cfg.nullspace_stiffness * (cfg.sigma1 - dist)
                         - 2.0 * np.sqrt(cfg.nullspace_stiffness) * dq, 0.0)
         acc_safe = nullspace.project(push)
         self.counters.nullspace += 1
         if latched:
-            k = cfg.restoring_stiffness
-            restore = away * k * (cfg.sigma1 - dist) - 2.0 * np.sqrt(k) * dq
+            restore = away * k * (cfg.sigma1 - dist) - damping * dq
             acc_safe[self._latched] = restore[self._latched]
             self.counters.restoring += 1
         return command.bias, np.dot(dyn.M, acc_safe), np.dot(dyn.M, acc_task)

@@ -12,7 +12,8 @@ Reset (``options`` may pin ``scene_seed``): a scene drawn from the domain, parts
 ``Task.preset_open`` set open, then the start: at home with the hand open (``e2e``), or at a grasp on the
 handle chosen uniformly or by the initiation set (UCB while ``learn_initiation``, else the grasp with
 the best smoothed success rate so far, see :func:`~cip_tamp.learning.grasps.most_successful`), with
-naive or ranked IK, reached by ``start_mode`` (see :mod:`cip_tamp.learning.head`) and closed. With ``learn_initiation`` each episode's β/B verdict is recorded in the initiation set.
+naive or ranked IK, reached by ``start_mode`` (see :mod:`cip_tamp.learning.head`) and closed. With
+``learn_initiation`` each episode's β/B verdict is recorded in the initiation set.
 """
 
 from __future__ import annotations

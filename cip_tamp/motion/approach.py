@@ -127,15 +127,17 @@ def _cartesian_line(scene: PlanningScene, q0: np.ndarray, X_WG0: pin.SE3, offset
 
 
 def approach_path(scene: PlanningScene, q_pregrasp: np.ndarray, X_WG: pin.SE3, profile: PlannerProfile,
-                  allowed_contact: frozenset[str] = frozenset()) -> np.ndarray:
+                  allowed_contact: frozenset[str] = frozenset(), evidence: Evidence | None = None) -> np.ndarray:
     """The head's straight approach from the pre-grasp configuration to grasp ``X_WG``, as joint
-    waypoints (the last is the grasp configuration the head ends in); raises :class:`ApproachBlocked`.
+    waypoints (the last is the grasp configuration the head ends in); raises :class:`ApproachBlocked`
+    carrying ``evidence`` (by default: this call's inputs).
 
     Why public: training starts must be grasps the executor's head can reach the same way."""
+    q_pregrasp = np.asarray(q_pregrasp, dtype=float)
     d = profile.approach.pre_grasp_distance * _axis(profile)
-    evidence = Evidence(np.asarray(q_pregrasp, dtype=float), X_WG, "approach", "not run", 0.0, 0)
-    return _cartesian_line(scene, np.asarray(q_pregrasp, dtype=float), pregrasp_pose(X_WG, profile), d, profile,
-                           allowed_contact, evidence)
+    if evidence is None:
+        evidence = Evidence(q_pregrasp, X_WG, "approach", "not run", 0.0, 0)
+    return _cartesian_line(scene, q_pregrasp, pregrasp_pose(X_WG, profile), d, profile, allowed_contact, evidence)
 
 
 def _ik_candidates(scene: PlanningScene, targets: Sequence[pin.SE3], q_seed: np.ndarray, profile: PlannerProfile,
@@ -190,7 +192,6 @@ def plan_head(scene: PlanningScene, q_current: np.ndarray, X_WG: pin.SE3 | Seque
     t0 = time.perf_counter()
     q_current = np.asarray(q_current, dtype=float)
     grasps = [X_WG] if isinstance(X_WG, pin.SE3) else list(X_WG)
-    d = profile.approach.pre_grasp_distance * _axis(profile)
     pregrasps = [pregrasp_pose(X, profile) for X in grasps]
 
     def evidence(check: str, status: str = "not run", pairs: tuple = ()) -> Evidence:
@@ -203,7 +204,7 @@ def plan_head(scene: PlanningScene, q_current: np.ndarray, X_WG: pin.SE3 | Seque
             failure = GoalInCollision(evidence("goal", pairs=tuple(scene.checker.colliding_pairs(sol.q))), "pre-grasp")
             continue
         try:
-            line = _cartesian_line(scene, sol.q, pregrasps[i], d, profile, allowed_contact, evidence("approach"))
+            line = approach_path(scene, sol.q, grasps[i], profile, allowed_contact, evidence("approach"))
             path = plan_joint_path(scene, q_current, sol.q, profile, seed)
         except (ApproachBlocked, GoalInCollision) as err:  # this IK branch is unusable: try the next
             failure = err
