@@ -4,7 +4,8 @@ Why ship one: it is the template for user-written skills (anything with ``spec``
 ``initiation`` and ``success`` is a CIP, see :mod:`cip_tamp.cip.interface`), and a privileged baseline
 to compare learned skills against. Once Γ holds the handle, π asks the articulation model where the
 handle will be ``lead`` metres further along its joint and sends the hand there, keeping the grasp
-offset it started with, through the same 13-D impedance action a learned policy uses.
+offset it started with, through the same 13-D impedance action a learned policy uses. The learning
+experts (:mod:`cip_tamp.learning.experts`) pull with it too once they hold the handle.
 """
 
 from __future__ import annotations
@@ -29,9 +30,10 @@ class HandleFollower:
         self.world: World | None = None
 
     def start(self, world: World, part: str) -> None:
+        """Bind to ``part`` with the hand already holding its handle: the grasp offset is kept from here."""
         self.world, self.part = world, part
         self.object, self.part_spec = world.scene.part(part)
-        self.X_HT: pin.SE3 | None = None
+        self.X_HT = self.handle_pose().inverse() * world.proprioception().X_WT
 
     def handle_pose(self, joint: float | None = None) -> pin.SE3:
         """X_WH of the handle with the part's joint at ``joint`` (default: where it is now)."""
@@ -49,8 +51,6 @@ class HandleFollower:
         if self.world is None:
             raise RuntimeError("HandleFollower.start(world, part) must be called before the first action")
         X_WT = self.world.proprioception().X_WT
-        if self.X_HT is None:
-            self.X_HT = self.handle_pose().inverse() * X_WT
         q = self.world.object_joint_state(self.part)[0]
         target = self.handle_pose(q + self._lead(q)) * self.X_HT
         kp, kr = np.full(3, self.stiffness[0]), np.full(3, self.stiffness[1])

@@ -1,18 +1,18 @@
 """Scripted experts for demonstrations (never the policy): they read the part's articulation model.
 
-Why privileged: a demonstration only has to be good, not deployable. Holding a grasp, the expert asks
-the articulation model where the handle will be a few centimetres further along the joint and sends the
-hand there with the grasp offset it holds (``X_HT``), through the same 13-D action the policy uses. From
-home (``e2e``) it first goes to the pre-grasp of the best-ranked reachable grasp, approaches, closes.
+Why privileged: a demonstration only has to be good, not deployable. Holding a grasp, the expert pulls
+with the scripted skill's :class:`~cip_tamp.cip.scripted.HandleFollower`: the articulation model says
+where the handle will be a few centimetres further along the joint, and the hand goes there with the
+grasp offset it holds, through the same 13-D action the policy uses. From home (``e2e``) it first goes
+to the pre-grasp of the best-ranked reachable grasp, approaches, closes.
 """
 
 from __future__ import annotations
 
-import math
-
 import numpy as np
 import pinocchio as pin
 
+from cip_tamp.cip.scripted import HandleFollower
 from cip_tamp.control import encode_action
 from cip_tamp.learning.envs import CLOSE_STEPS, CipEnv
 from cip_tamp.learning.grasps import NoReachableGrasp, candidate_params, reach
@@ -29,16 +29,18 @@ class ArticulationExpert:
 
     def __init__(self, env: CipEnv) -> None:
         self.env = env
+        self.follower = HandleFollower(LEAD, STIFFNESS)
 
     def reset(self) -> None:
         env = self.env
-        self.X_HT: pin.SE3 | None = None
+        self.holding = False
         self.waypoints: list[pin.SE3] = []
         self.closing = 0
         if env.grasp is not None:  # the head already closed the hand on the handle
-            self.X_HT = self._handle_pose().inverse() * env.world.proprioception().X_WT
+            self._hold()
             return
-        X_WH = self._handle_pose()
+        joints = env.world.object(env.scene_object.name).joint_positions()
+        X_WH = env.scene_object.link_poses(joints)[env.part.handle_link]
         allowed = frozenset({f"{env.scene_object.name}/{env.part.handle_link}"})
         ps = env.planning_scene()
         pitches = env.task.grasp_pitches
@@ -54,33 +56,22 @@ class ArticulationExpert:
         self.waypoints = [model.forward_kinematics(q0 + k / n * (grasp.q_pregrasp - q0)) for k in range(1, n + 1)]
         self.waypoints.append(grasp.X_WG)
 
-    def _handle_pose(self, joint: float | None = None) -> pin.SE3:
-        env = self.env
-        q = env.world.object_joint_state(env.part.name)[0] if joint is None else joint
-        joints = dict(env.world.object(env.scene_object.name).joint_positions(), **{env.part.joint: q})
-        return env.scene_object.link_poses(joints)[env.part.handle_link]
-
-    def _lead(self, q: float) -> float:
-        """Joint increment that moves the handle ``LEAD`` metres towards open (rad or m)."""
-        eps = 1e-3
-        speed = np.linalg.norm(self._handle_pose(q + eps).translation - self._handle_pose(q).translation) / eps
-        return math.copysign(LEAD / max(speed, 1e-3), self.env.part.open - self.env.part.closed)
+    def _hold(self) -> None:
+        self.follower.start(self.env.world, self.env.part.name)
+        self.holding = True
 
     def __call__(self, observation: np.ndarray | None = None) -> np.ndarray:
-        env = self.env
-        X_WT = env.world.proprioception().X_WT
+        if self.holding:
+            return self.follower()
+        X_WT = self.env.world.proprioception().X_WT
         kp, kr = np.full(3, STIFFNESS[0]), np.full(3, STIFFNESS[1])
-        if self.X_HT is None:
-            if self.waypoints:
-                target = self.waypoints[0]
-                if np.linalg.norm(target.translation - X_WT.translation) < (REACHED if len(self.waypoints) <= 2
-                                                                             else PASSED):
-                    self.waypoints.pop(0)
-                return encode_action(X_WT, target, kp, kr, -1.0)
-            self.closing += 1
-            if self.closing >= CLOSE_STEPS:
-                self.X_HT = self._handle_pose().inverse() * X_WT
-            return encode_action(X_WT, X_WT, kp, kr, 1.0)
-        q = env.world.object_joint_state(env.part.name)[0]
-        target = self._handle_pose(q + self._lead(q)) * self.X_HT
-        return encode_action(X_WT, target, kp, kr, 1.0)
+        if self.waypoints:
+            target = self.waypoints[0]
+            if np.linalg.norm(target.translation - X_WT.translation) < (REACHED if len(self.waypoints) <= 2
+                                                                         else PASSED):
+                self.waypoints.pop(0)
+            return encode_action(X_WT, target, kp, kr, -1.0)
+        self.closing += 1
+        if self.closing >= CLOSE_STEPS:
+            self._hold()
+        return encode_action(X_WT, X_WT, kp, kr, 1.0)
