@@ -30,7 +30,7 @@ from cip_tamp.motion.profile import CollisionConfig
 from cip_tamp.robot import RobotModel, load_robot_spec
 from cip_tamp.scene import load_domain
 
-DOOR_OPEN = 1.466  # the door skill's success threshold (domains/kitchen/success.yaml)
+DOOR_OPEN = 1.466  # rad: the door skill's β, the 'open' predicate's 0.8 of 105 deg (domains/kitchen/predicates.yaml)
 
 
 def touchable(handle: str) -> frozenset[str]:

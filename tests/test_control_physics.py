@@ -15,13 +15,14 @@ from cip_tamp.control import (
     FailureConfig,
     Reason,
     SafetyConfig,
+    SuccessConfig,
     Termination,
     Verdict,
     encode_action,
-    load_success,
     opening,
     pose_error,
 )
+from cip_tamp.learning.tasks import open_fraction
 from cip_tamp.robot import IKConfig, NoIKSolution, load_robot_spec, solve_ik
 from cip_tamp.scene import Scene
 from cip_tamp.scene.articulation import Part
@@ -181,7 +182,7 @@ def _judge(world: World, term: Termination, part: Part, obj: str, pushing: bool)
 
 def test_failure_reports_each_reason_in_a_scene_built_to_trigger_it(held_drawer):
     world, loop, obj, part, X_WG = held_drawer
-    beta = load_success("drawer").task("drawer1")
+    beta = SuccessConfig("drawer1", open_fraction("drawer") * abs(part.open - part.closed))  # 0.2 m
     f = FailureConfig(contact_lost_steps=5, stuck_steps=10, timeout_steps=8)
 
     def run(term: Termination, action_pose: pin.SE3, gripper: float, pushing: bool, steps: int) -> Verdict:

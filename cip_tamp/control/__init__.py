@@ -15,22 +15,20 @@ from cip_tamp.control.loop import ControlConfig, ControlLoop, StepReport, load_c
 from cip_tamp.control.osc import OSCConfig, osc_torque, pose_error
 from cip_tamp.control.safety import SafetyConfig, SafetyCounters, SafetyEnvelope
 from cip_tamp.control.termination import (
-    DomainSuccess,
     Evidence,
     FailureConfig,
     Reason,
     SuccessConfig,
     Termination,
     Verdict,
-    load_success,
     opening,
 )
 
 __all__ = [
     "ACTION_DIM", "ActionConfig", "ActionError", "ArmDynamics", "ArmDynamicsModel", "ControlConfig",
-    "ControlLoop", "ControlTorque", "DomainSuccess", "Evidence", "FailureConfig", "Grasp", "GraspController",
+    "ControlLoop", "ControlTorque", "Evidence", "FailureConfig", "Grasp", "GraspController",
     "GripperConfig", "JointImpedanceConfig", "JointTrajectory", "OSCConfig", "OSCTarget", "Reason",
     "SafetyConfig", "SafetyCounters", "SafetyEnvelope", "StepReport", "SuccessConfig", "Termination",
-    "Verdict", "decode_action", "encode_action", "joint_impedance_torque", "load_control_config", "load_success",
+    "Verdict", "decode_action", "encode_action", "joint_impedance_torque", "load_control_config",
     "opening", "osc_torque", "pose_error",
 ]

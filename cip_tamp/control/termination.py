@@ -1,7 +1,8 @@
 """Success β and failure B of one CIP execution, judged once per control step on plain evidence.
 
 β: the object's joint has moved at least ``threshold`` (rad or m) from its closed end towards its
-open end (per task, ``domains/<domain>/success.yaml``). B is task-general, and always says why:
+open end (the domain's ``open`` predicate, ``domains/<domain>/predicates.yaml``, as a fraction of
+the part's travel: :class:`cip_tamp.cip.runner.PolicyPhase` converts it). B is task-general, and always says why:
 any arm joint within ``joint_limit_margin`` (5°) of a limit; contact with the object lost for
 ``contact_lost_steps`` consecutive steps; stuck -- the object moved less than ``stuck_progress``
 over ``stuck_steps`` consecutive steps while the policy pushed; time-out after ``timeout_steps``.
@@ -16,16 +17,13 @@ import math
 from collections import deque
 from dataclasses import dataclass
 from enum import Enum
-from pathlib import Path
 from typing import NamedTuple
 
 import numpy as np
 
-from cip_tamp.errors import UnknownNameError
 from cip_tamp.robot import RobotSpec
 from cip_tamp.scene.articulation import Part
-from cip_tamp.scene.domain import domains_dir
-from cip_tamp.schema import load_yaml, require
+from cip_tamp.schema import require
 
 
 class Reason(str, Enum):
@@ -62,28 +60,6 @@ class SuccessConfig:
 
     def __post_init__(self) -> None:
         require(self.threshold > 0, "threshold", "expected a positive displacement (rad or m) from closed")
-
-
-@dataclass(frozen=True)
-class DomainSuccess:
-    """``domains/<domain>/success.yaml``: β per task, and why that threshold."""
-
-    tasks: tuple[SuccessConfig, ...]
-    note: str = ""
-
-    def task(self, part: str) -> SuccessConfig:
-        for t in self.tasks:
-            if t.part == part:
-                return t
-        raise UnknownNameError("success task", part, [t.part for t in self.tasks])
-
-
-def load_success(domain: str | Path) -> DomainSuccess:
-    """β of a domain by name (``kitchen``) or folder: its ``success.yaml``."""
-    folder = Path(domain)
-    if not folder.is_dir():
-        folder = domains_dir() / str(domain)
-    return load_yaml(DomainSuccess, folder / "success.yaml")
 
 
 @dataclass(frozen=True)
