@@ -1,9 +1,9 @@
 """Success β and failure B of one CIP execution, judged once per control step on plain evidence.
 
 β: the object's joint has moved at least ``threshold`` (rad or m) from its closed end towards its
-open end (the domain's ``open`` predicate, ``domains/<domain>/predicates.yaml``, as a fraction of
-the part's travel: :class:`cip_tamp.cip.runner.PolicyPhase` converts it). B is task-general, and always says why:
-any arm joint within ``joint_limit_margin`` (5°) of a limit; contact with the object lost for
+open end (the domain's ``open`` predicate, ``domains/<domain>/predicates.yaml``, is a fraction of
+the part's travel; :class:`cip_tamp.cip.runner.PolicyPhase` converts it). B is task-general, and
+always says why: any arm joint within ``joint_limit_margin`` (5°) of a limit; contact with the object lost for
 ``contact_lost_steps`` consecutive steps; stuck -- the object moved less than ``stuck_progress``
 over ``stuck_steps`` consecutive steps while the policy pushed; time-out after ``timeout_steps``.
 
