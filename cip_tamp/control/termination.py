@@ -3,9 +3,10 @@
 β: the object's joint has moved at least ``threshold`` (rad or m) from its closed end towards its
 open end (the domain's ``open`` predicate, ``domains/<domain>/predicates.yaml``, is a fraction of
 the part's travel; :class:`cip_tamp.cip.runner.PolicyPhase` converts it). B is task-general, and
-always says why: any arm joint within ``joint_limit_margin`` (5°) of a limit; contact with the object lost for
-``contact_lost_steps`` consecutive steps; stuck -- the object moved less than ``stuck_progress``
-over ``stuck_steps`` consecutive steps while the policy pushed; time-out after ``timeout_steps``.
+always says why: any arm joint within ``joint_limit_margin`` (5°) of a limit; contact with the
+object lost for ``contact_lost_steps`` consecutive steps; stuck -- the object moved less than
+``stuck_progress`` over ``stuck_steps`` consecutive steps while the policy pushed; time-out after
+``timeout_steps``.
 
 β is checked first (a task that is done is done, even if the same step also timed out), then the
 joint limit (the hard constraint), contact, stuck and time-out.
