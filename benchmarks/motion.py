@@ -18,6 +18,7 @@ import time
 import numpy as np
 import pinocchio as pin
 
+from cip_tamp.learning.tasks import open_fraction
 from cip_tamp.motion import (
     MotionPlanningError,
     PlanningScene,
@@ -28,9 +29,7 @@ from cip_tamp.motion import (
 )
 from cip_tamp.motion.profile import CollisionConfig
 from cip_tamp.robot import RobotModel, load_robot_spec
-from cip_tamp.scene import load_domain
-
-DOOR_OPEN = 1.466  # rad: the door skill's β, the 'open' predicate's 0.8 of 105 deg (domains/kitchen/predicates.yaml)
+from cip_tamp.scene import Scene, load_domain
 
 
 def touchable(handle: str) -> frozenset[str]:
@@ -44,12 +43,18 @@ def grasp_candidates(X_WH: pin.SE3) -> list[pin.SE3]:
     return [handle_grasp(X_WH, roll, turn) for turn in (0.5, -0.5, 0.25, -0.25, 0.0) for roll in (0.0, np.pi)]
 
 
-def _queries(seeds: range) -> list[tuple[int, float, str, str | None]]:
+def _door_open(scene: Scene) -> float:
+    """The door's angle where its skill's β stops: the 'open' predicate's fraction of its travel."""
+    _, part = scene.part("door1")
+    return part.closed + open_fraction("kitchen") * (part.open - part.closed)
+
+
+def _queries(seeds: range, door_open: float) -> list[tuple[int, float, str, str | None]]:
     """(scene seed, door angle, handle link, next handle for a stitched tail)."""
     out = []
     for seed in seeds:
-        out += [(seed, 0.0, "door1_handle", None), (seed, DOOR_OPEN, "door1_handle", None),
-                (seed, DOOR_OPEN, "drawer1_handle", None), (seed, DOOR_OPEN, "door1_handle", "drawer1_handle")]
+        out += [(seed, 0.0, "door1_handle", None), (seed, door_open, "door1_handle", None),
+                (seed, door_open, "drawer1_handle", None), (seed, door_open, "door1_handle", "drawer1_handle")]
     return out
 
 
@@ -109,7 +114,7 @@ def run(quick: bool = False) -> dict:
         failures[type(err).__name__] = failures.get(type(err).__name__, 0) + count
         times.extend([np.inf] * count)
 
-    for seed, door, handle, next_handle in _queries(range(2 if quick else 8)):
+    for seed, door, handle, next_handle in _queries(range(2 if quick else 8), _door_open(domain.sample_scene(0))):
         if seed not in scenes:
             scenes[seed] = PlanningScene(robot, domain.sample_scene(seed), profile.collision)
         ps = scenes[seed]
