@@ -13,12 +13,9 @@ from dataclasses import dataclass
 from functools import cache
 from typing import Literal
 
-import yaml
-
-from cip_tamp.cip.conditions import JointFraction
 from cip_tamp.errors import UnknownNameError
-from cip_tamp.scene.domain import domains_dir
-from cip_tamp.schema import from_dict, require
+from cip_tamp.schema import require
+from cip_tamp.tamp.domain import load_planning_domain
 
 BLOCKERS_OPEN = "(forall (?b - door) (imply (blocks ?b ?o) (open ?b)))"
 
@@ -48,11 +45,13 @@ class Task:
 
 @cache
 def open_fraction(domain: str) -> float:
-    path = domains_dir() / domain / "predicates.yaml"
-    with open(path) as f:
-        test = from_dict(JointFraction, yaml.safe_load(f)["open"]["joint"], str(path))
-    require(test.at_least is not None, "open.joint.at_least", f"{path}: 'open' needs at_least")
-    return float(test.at_least)
+    """The fraction of travel at which ``domain`` grounds ``(open ?o)``, read by the planner's own loader."""
+    planning = load_planning_domain(domain)
+    test = planning.tests.get("open")
+    where = f"{planning.source}/predicates.yaml"
+    require(test is not None and test.joint is not None and test.joint.at_least is not None, "open",
+            f"{where}: a learned skill's β needs 'open: {{joint: {{at_least: ...}}}}'")
+    return float(test.joint.at_least)
 
 
 Start = Literal["home", "grasp"]
