@@ -3,8 +3,10 @@
 r = w_p (f′ − f) + [γ Φ(s′) − Φ(s)] + b·1[β],  Φ(s) = −w_d ‖p_TCP − p_handle‖ + w_g·1[grasp held].
 
 Why potential-based (Ng et al. 1999): the shaping term guides an arm that starts at home (e2e) to the
-handle and keeps it holding on, without changing which policies are optimal; the progress term is the
-task itself, in fractions of the joint's travel so one weight fits doors (rad) and drawers (m).
+handle and keeps it holding on, without changing which policies are optimal among those that end an
+episode alike; the progress term is the task itself, in fractions of the joint's travel so one weight
+fits doors (rad) and drawers (m). Φ is not zeroed at a terminal state, so ending with the handle held
+is worth ``grasp`` more than ending after letting go: a deliberate bonus for keeping hold.
 """
 
 from __future__ import annotations
