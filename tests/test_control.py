@@ -110,6 +110,23 @@ def test_safety_scales_the_task_into_the_limits_and_pushes_off_limits(panda, arm
     assert np.allclose(off.filter(dyn, big), big.total) and off.counters.total == 0
 
 
+def test_safety_brakes_a_fast_joint_it_judges_near_while_it_is_still_far(panda, arm):
+    """Measured on the slide: joint 5 at 1.25 rad from its limit, closing at 4 rad/s, is judged inside
+    σ2 by its braking distance; σ must brake it there, not spring it towards σ1 (i.e. at the limit)."""
+    spec = panda.spec
+    q = np.array(spec.home)
+    q[4] = spec.limits.upper[4] - 1.25
+    dq = np.zeros(7)
+    dq[4] = 4.0
+    dyn = arm.at(q, dq)
+    sigma = SafetyEnvelope(spec, SafetyConfig(), dt=1 / 240)
+    sigma.reset(dyn.bias)
+    still = osc_torque(dyn, decode_action(np.r_[np.zeros(6), -np.ones(6), 0], dyn.X_WT))
+    tau = sigma.filter(dyn, still._replace(task=np.zeros(7)))
+    assert sigma.counters.restoring == 1  # latched although 1.25 rad > σ1 away
+    assert np.linalg.solve(dyn.M, tau - dyn.bias)[4] < 0.0  # decelerates the joint
+
+
 def test_termination_reasons_on_plain_evidence(panda):
     spec = panda.spec
     home = np.array(spec.home)

@@ -205,12 +205,16 @@ class SafetyEnvelope:
             keep = min(1.0, max(0.0, 1.0 - closing / cfg.yield_speed))
             acc_task = keep * acc_task + (1.0 - keep) * (-damping * dq)
             acc_task[self._latched] = 0.0
-        push = np.where(near, away * cfg.nullspace_stiffness * (cfg.sigma1 - dist)
-                        - 2.0 * np.sqrt(cfg.nullspace_stiffness) * dq, 0.0)
+        # The springs only ever push away from a limit: a fast joint is judged near (and may latch) while
+        # still farther than σ1, where a spring towards σ1 would drive it at the limit; there only the
+        # damping acts, which brakes it.
+        inside = np.maximum(cfg.sigma1 - dist, 0.0)
+        push = np.where(near, away * cfg.nullspace_stiffness * inside - 2.0 * np.sqrt(cfg.nullspace_stiffness) * dq,
+                        0.0)
         acc_safe = nullspace.project(push)
         self.counters.nullspace += 1
         if latched:
-            restore = away * k * (cfg.sigma1 - dist) - damping * dq
+            restore = away * k * inside - damping * dq
             acc_safe[self._latched] = restore[self._latched]
             self.counters.restoring += 1
         return command.bias, np.dot(dyn.M, acc_safe), np.dot(dyn.M, acc_task)
