@@ -4,7 +4,9 @@ Order in one physics step: stiffness caps (on the held target), then joint-limit
 in joint acceleration space, then the torque and torque-rate limits, met by scaling (see
 :meth:`SafetyEnvelope._limit`): σ's own torque has priority over the task's. With ``d``
 a joint's distance to its nearer limit, judged after braking (``d − q̇²·M_jj/τ_max``, the distance
-left when braking at half its torque, so a fast joint is caught while it can still stop):
+left when braking at half its torque, so a fast joint is caught while it can still stop; such a
+joint may still be farther than ``σ1``, and there σ only brakes it -- the springs below act on
+``max(σ1 − d, 0)``, so they never pull a joint towards its limit):
 
 * ``d < σ1``: the task's joint acceleration on that joint is kept unless it points further towards
   the limit. Then a null-space acceleration cancels that component, which keeps the task's TCP
