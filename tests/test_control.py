@@ -127,6 +127,24 @@ def test_safety_brakes_a_fast_joint_it_judges_near_while_it_is_still_far(panda, 
     assert np.linalg.solve(dyn.M, tau - dyn.bias)[4] < 0.0  # decelerates the joint
 
 
+def test_safety_judges_an_elbow_by_the_wrist_torque_braking_it_needs(panda, arm):
+    """Measured on the slide: the elbow at 4 rad/s decelerated at ~15 rad/s², not the 87 Nm / M_jj it
+    alone allows -- braking it loads the 12 Nm wrist joints -- and ran into B's margin. σ must take
+    it as near while it can still stop: 1 rad away at 4.1 rad/s."""
+    spec = panda.spec
+    q = np.array(spec.home)
+    q[3] = spec.limits.upper[3] - 1.0
+    dq = np.zeros(7)
+    dq[3] = 4.1
+    dyn = arm.at(q, dq)
+    assert 1.0 - 4.1**2 * dyn.M[3, 3] / spec.limits.torque[3] > SafetyConfig().sigma1  # its own torque: far
+    sigma = SafetyEnvelope(spec, SafetyConfig(), dt=1 / 240)
+    sigma.reset(dyn.bias)
+    still = osc_torque(dyn, decode_action(np.r_[np.zeros(6), -np.ones(6), 0], dyn.X_WT))
+    tau = sigma.filter(dyn, still._replace(task=np.zeros(7)))
+    assert sigma.counters.restoring == 1 and np.linalg.solve(dyn.M, tau - dyn.bias)[3] < 0.0
+
+
 def test_termination_reasons_on_plain_evidence(panda):
     spec = panda.spec
     home = np.array(spec.home)

@@ -3,8 +3,9 @@
 Order in one physics step: stiffness caps (on the held target), then joint-limit and speed handling
 in joint acceleration space, then the torque and torque-rate limits, met by scaling (see
 :meth:`SafetyEnvelope._limit`): σ's own torque has priority over the task's. With ``d``
-a joint's distance to its nearer limit, judged after braking (``d − q̇²·M_jj/τ_max``, the distance
-left when braking at half its torque, so a fast joint is caught while it can still stop; such a
+a joint's distance to its nearer limit, judged after braking (``d − q̇²·maxᵢ|M_ij|/τ_max,i``, the
+distance left when braking at half the torque of whichever joint braking it loads most -- a 12 Nm
+wrist under an elbow -- so a fast joint is caught while it can still stop; such a
 joint may still be farther than ``σ1``, and there σ only brakes it -- the springs below act on
 ``max(σ1 − d, 0)``, so they never pull a joint towards its limit):
 
@@ -96,6 +97,7 @@ class SafetyEnvelope:
         self.counters = SafetyCounters()
         self._lower, self._upper = self.lower.tolist(), self.upper.tolist()
         self._torque_limit = self.torque_limit.tolist()
+        self._per_torque = (1.0 / self.torque_limit)[:, None]
         self._last = np.zeros(spec.dof)
         self._latched = np.zeros(spec.dof, dtype=bool)
         self._latched_list = [False] * spec.dof
@@ -150,8 +152,11 @@ class SafetyEnvelope:
         sigma1, sigma2, step = self.config.sigma1, self.config.sigma2, self.max_torque_step
         dist, away, near, latched = [], [], [], []
         s = 1.0
-        for q, dq, m, lower, upper, t, was, b, e, x in zip(
-                dyn.q.tolist(), dyn.dq.tolist(), dyn.M.diagonal().tolist(), self._lower, self._upper,
+        # per joint j, max_i |M_ij| / τ_max,i: braking j alone takes M[:, j]·q̈_j, so the joint whose
+        # torque limit that column meets first (a 12 Nm wrist under an elbow) sets how fast j can stop
+        stopping = np.max(np.abs(dyn.M) * self._per_torque, axis=0).tolist()
+        for q, dq, c, lower, upper, t, was, b, e, x in zip(
+                dyn.q.tolist(), dyn.dq.tolist(), stopping, self._lower, self._upper,
                 self._torque_limit, self._latched_list, command.bias.tolist(), command.task.tolist(),
                 self._last.tolist()):
             to_lower, to_upper = q - lower, upper - q
@@ -164,7 +169,7 @@ class SafetyEnvelope:
                 closing = 0.0
             # Judge the zones on the distance left after braking at half the joint's torque, so a
             # fast joint is caught while it can still stop.
-            judged = d - closing * closing * m / t
+            judged = d - closing * closing * c
             is_near = judged < sigma1
             dist.append(d)
             away.append(a)
