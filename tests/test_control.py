@@ -110,39 +110,36 @@ def test_safety_scales_the_task_into_the_limits_and_pushes_off_limits(panda, arm
     assert np.allclose(off.filter(dyn, big), big.total) and off.counters.total == 0
 
 
-def test_safety_brakes_a_fast_joint_it_judges_near_while_it_is_still_far(panda, arm):
-    """Measured on the slide: joint 5 at 1.25 rad from its limit, closing at 4 rad/s, is judged inside
-    σ2 by its braking distance; σ must brake it there, not spring it towards σ1 (i.e. at the limit)."""
+def _sigma_with_a_fast_joint(panda, arm, joint: int, distance: float, speed: float):
+    """σ's first step with ``joint`` ``distance`` rad below its upper limit, closing at ``speed``, no task
+    torque; returns (σ, dynamics, the joint's resulting acceleration)."""
     spec = panda.spec
-    q = np.array(spec.home)
-    q[4] = spec.limits.upper[4] - 1.25
-    dq = np.zeros(7)
-    dq[4] = 4.0
+    q, dq = np.array(spec.home), np.zeros(7)
+    q[joint], dq[joint] = spec.limits.upper[joint] - distance, speed
     dyn = arm.at(q, dq)
     sigma = SafetyEnvelope(spec, SafetyConfig(), dt=1 / 240)
     sigma.reset(dyn.bias)
     still = osc_torque(dyn, decode_action(np.r_[np.zeros(6), -np.ones(6), 0], dyn.X_WT))
     tau = sigma.filter(dyn, still._replace(task=np.zeros(7)))
+    return sigma, dyn, np.linalg.solve(dyn.M, tau - dyn.bias)[joint]
+
+
+def test_safety_brakes_a_fast_joint_it_judges_near_while_it_is_still_far(panda, arm):
+    """Measured on the slide: joint 5 at 1.25 rad from its limit, closing at 4 rad/s, is judged inside
+    σ2 by its braking distance; σ must brake it there, not spring it towards σ1 (i.e. at the limit)."""
+    sigma, _, acceleration = _sigma_with_a_fast_joint(panda, arm, 4, 1.25, 4.0)
     assert sigma.counters.restoring == 1  # latched although 1.25 rad > σ1 away
-    assert np.linalg.solve(dyn.M, tau - dyn.bias)[4] < 0.0  # decelerates the joint
+    assert acceleration < 0.0  # decelerates the joint
 
 
 def test_safety_judges_an_elbow_by_the_wrist_torque_braking_it_needs(panda, arm):
     """Measured on the slide: the elbow at 4 rad/s decelerated at ~15 rad/s², not the 87 Nm / M_jj it
     alone allows -- braking it loads the 12 Nm wrist joints -- and ran into B's margin. σ must take
     it as near while it can still stop: 1 rad away at 4.1 rad/s."""
-    spec = panda.spec
-    q = np.array(spec.home)
-    q[3] = spec.limits.upper[3] - 1.0
-    dq = np.zeros(7)
-    dq[3] = 4.1
-    dyn = arm.at(q, dq)
-    assert 1.0 - 4.1**2 * dyn.M[3, 3] / spec.limits.torque[3] > SafetyConfig().sigma1  # its own torque: far
-    sigma = SafetyEnvelope(spec, SafetyConfig(), dt=1 / 240)
-    sigma.reset(dyn.bias)
-    still = osc_torque(dyn, decode_action(np.r_[np.zeros(6), -np.ones(6), 0], dyn.X_WT))
-    tau = sigma.filter(dyn, still._replace(task=np.zeros(7)))
-    assert sigma.counters.restoring == 1 and np.linalg.solve(dyn.M, tau - dyn.bias)[3] < 0.0
+    sigma, dyn, acceleration = _sigma_with_a_fast_joint(panda, arm, 3, 1.0, 4.1)
+    own = 1.0 - 4.1**2 * dyn.M[3, 3] / panda.spec.limits.torque[3]
+    assert own > SafetyConfig().sigma1  # judged by its own torque alone it would be far
+    assert sigma.counters.restoring == 1 and acceleration < 0.0
 
 
 def test_termination_reasons_on_plain_evidence(panda):
