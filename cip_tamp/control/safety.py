@@ -167,8 +167,8 @@ class SafetyEnvelope:
             closing = -a * dq
             if closing < 0.0:  # noqa: PLR1730 -- max(): a builtin call per joint per step, measurably slower
                 closing = 0.0
-            # Judge the zones on the distance left after braking at half the joint's torque, so a
-            # fast joint is caught while it can still stop.
+            # Judge the zones on the distance left after braking at half the torque ``stopping`` allows,
+            # so a fast joint is caught while it can still stop.
             judged = d - closing * closing * c
             is_near = judged < sigma1
             dist.append(d)
