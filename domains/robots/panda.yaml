@@ -15,6 +15,8 @@ gripper:
   finger_joints: [panda_finger_joint1, panda_finger_joint2]
   pad_links: [panda_leftfinger, panda_rightfinger]
   max_width: 0.08
-  force: 40.0
+  # Franka Hand's continuous grasp force (70 N; 140 N peak). At 40 N the two pads (friction 0.5) held
+  # ~40 N, barely over the ~35 N that breaks the doors' catch, and learned door policies slipped off.
+  force: 70.0
 # link7 and the hand overlap in every pose of this URDF; the two fingers touch each other when closed.
 disabled_collision_links: [[panda_link7, panda_hand], [panda_leftfinger, panda_rightfinger]]
