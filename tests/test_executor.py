@@ -8,6 +8,7 @@ import subprocess
 import sys
 from pathlib import Path
 
+import numpy as np
 import pytest
 import yaml
 
@@ -33,7 +34,9 @@ def test_registered_scripted_skill_opens_the_drawer(tmp_path):
     assert report.success and report.plan[0] == "pull_drawer_scripted drawer1"
     step = report.steps[-1]  # a failed first try (e.g. no head plan to any grasp) is replanned
     assert step.phase == "done" and step.effects_hold and step.candidates > 0
-    assert step.attempts[-1].reason == "success" and step.attempts[-1].opened_fraction >= 0.8
+    assert step.attempts[-1].reason == "success"
+    # π ran on past β (0.8) to the release margin, so letting go cannot leave the drawer short of open
+    assert step.attempts[-1].opened_fraction >= 0.8 + ExecutorConfig().release_margin
     assert report.unexpected_contacts == []
     saved = (tmp_path / "report.json").read_text()
     assert '"success": true' in saved and '"plan"' in saved and '"wall_time_s"' in saved
@@ -62,6 +65,27 @@ def test_a_door_too_stiff_to_open_fails_with_reasons_not_a_hang(tmp_path):
     assert 1 <= len(step.attempts) <= 2 and not step.effects_hold
     assert all(a.reason in {"stuck", "timeout", "contact_lost", "joint_limit", "no_head_plan", "grasp_failed"}
                for a in step.attempts)
+
+
+# Where the kitchen drawer skill left the arm in scene 0 (recorded): forearm and wrist against the
+# door it had pushed to its stop, the drawer open at 0.81 of its travel.
+ARM_AGAINST_THE_OPEN_DOOR = [0.9011, 0.9963, -2.3372, -2.3188, 1.868, 0.8186, -0.3773]
+DOOR_OPEN, DRAWER_OPEN = 1.8237, 0.203
+
+
+@pytest.mark.slow
+def test_going_home_from_against_an_opened_door_leaves_the_door_and_drawer_open():
+    with World.from_domain("kitchen", seed=0) as world:
+        world.set_object_joint("door1", DOOR_OPEN)
+        world.set_object_joint("drawer1", DRAWER_OPEN)
+        world.set_arm_positions(np.array(ARM_AGAINST_THE_OPEN_DOOR))
+        executor = Executor(world, SkillLibrary(), load_planning_domain("kitchen"))
+        executor._sync()
+        assert not executor.planning_scene.is_free(world.arm_state()[0])  # no planner accepts this start
+        assert executor._go_home()
+        assert np.allclose(world.arm_state()[0], world.robot.spec.home, atol=0.05)
+        assert abs(world.object_joint_state("door1")[0] - DOOR_OPEN) < 0.05  # rad
+        assert abs(world.object_joint_state("drawer1")[0] - DRAWER_OPEN) < 0.005  # m
 
 
 def _cli(*args: str) -> subprocess.CompletedProcess:

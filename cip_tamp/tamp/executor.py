@@ -23,7 +23,7 @@ from cip_tamp.cip.grasp_search import find_grasps
 from cip_tamp.cip.initiation import GraspInitiationSet
 from cip_tamp.cip.interface import CIP
 from cip_tamp.cip.reachability import ReachableGrasp, reachable_grasps
-from cip_tamp.cip.runner import PolicyPhase, run_policy
+from cip_tamp.cip.runner import PolicyPhase, follow_through, run_policy
 from cip_tamp.control import ControlLoop, FailureConfig, encode_action
 from cip_tamp.errors import CipTampError
 from cip_tamp.learning.grasps import ranked_by_success
@@ -53,6 +53,8 @@ from cip_tamp.world import World
 
 FREE_SPACE_PHASES = ("transit",)  # motions that must not touch anything
 
+HOME_PLAN_SEEDS = 3  # planner seeds tried for the transit home when no tail could be planned
+
 
 @dataclass(frozen=True)
 class ExecutorConfig:
@@ -63,6 +65,10 @@ class ExecutorConfig:
     max_replans: int = 1
     close_steps: int = 8  # control steps holding still while Γ closes on the handle
     policy_timeout_steps: int = 300  # B's time-out for π (15 s at 20 Hz)
+    # Past β, π goes on until the part is this much further open (fraction of travel), for at most
+    # follow_through_steps: releasing and backing off moved kitchen parts back by up to 0.08.
+    release_margin: float = 0.06
+    follow_through_steps: int = 15
     motion_profile: str = "default"
 
     def __post_init__(self) -> None:
@@ -70,6 +76,8 @@ class ExecutorConfig:
         require(self.max_candidates >= 1, "max_candidates", "expected at least 1")
         require(self.max_replans >= 0, "max_replans", "expected 0 or more")
         require(self.close_steps >= 1, "close_steps", "expected at least 1")
+        require(self.release_margin >= 0.0, "release_margin", "expected a non-negative fraction of travel")
+        require(self.follow_through_steps >= 0, "follow_through_steps", "expected 0 or more")
 
 
 class Candidate(NamedTuple):
@@ -156,7 +164,8 @@ class Executor:
         close[12] = 1.0
         for _ in range(self.config.close_steps):
             self.loop.step(close)
-        phase = PolicyPhase(self.loop, part, skill.spec.success.joint.at_least or 1.0,
+        success_fraction = skill.spec.success.joint.at_least or 1.0
+        phase = PolicyPhase(self.loop, part, success_fraction,
                             FailureConfig(timeout_steps=self.config.policy_timeout_steps))
         if not phase.held():
             attempt.reason, attempt.detail = "grasp_failed", "the fingers did not close on the handle"
@@ -164,8 +173,12 @@ class Executor:
             attempt.phase = "policy"
             result, attempt.policy_steps = run_policy(phase, skill.policy)
             attempt.success = result.verdict.success
+            if attempt.success:
+                attempt.policy_steps += follow_through(phase, skill.policy,
+                                                       min(1.0, success_fraction + self.config.release_margin),
+                                                       self.config.follow_through_steps)
             attempt.reason, attempt.detail = result.verdict.reason.value, result.verdict.detail
-            attempt.opened_fraction = result.fraction
+            attempt.opened_fraction = phase.fraction()
         # the fingers may rest against the part itself (a door's panel) when π stops: the retreat may
         # leave it (a finger within the planner's padding of the panel refused every retreat)
         self._retreat(allowed | {f"{obj.name}/{pt.link}"}, seed)
@@ -318,39 +331,49 @@ class Executor:
         tail planned) a fresh tail is planned from wherever the arm is. Returns whether it got home."""
         if self._last_tail is None:
             self._sync()
-            self._step_clear()
+            self._step_clear(seed)
+            self._sync()  # the move off the door may have nudged it
             q_now = self.world.arm_state()[0]
             try:
                 self._last_tail = plan_tail(self.planning_scene, q_now, self.profile, seed=seed)
                 self._record([execute(self.loop, self._last_tail.retreat, "retreat")])
             except MotionPlanningError:  # the hand has backed off already: a transit home will do
-                try:
-                    home = np.asarray(self.world.robot.spec.home, dtype=float)
-                    path = plan_joint_path(self.planning_scene, q_now, home, self.profile, seed)
-                except MotionPlanningError:
-                    return False
-                self._record([execute(self.loop, time_path(self.planning_scene, self.profile, path.waypoints),
-                                      "transit")])
-                return True
+                home = np.asarray(self.world.robot.spec.home, dtype=float)
+                for attempt in range(HOME_PLAN_SEEDS):  # near the door the free space is narrow: RRT may miss
+                    try:
+                        path = plan_joint_path(self.planning_scene, q_now, home, self.profile, seed + attempt)
+                    except MotionPlanningError:
+                        continue
+                    self._record([execute(self.loop, time_path(self.planning_scene, self.profile, path.waypoints),
+                                          "transit")])
+                    return True
+                return False
         self._record([execute(self.loop, self._last_tail.transit, "transit")])
         self._last_tail = None
         return True
 
-    def _step_clear(self, step: float = 0.1, tries: int = 20) -> None:
+    def _step_clear(self, seed: int, radii: tuple[float, ...] = (0.02, 0.05, 0.1, 0.2, 0.35),
+                    samples: int = 64) -> None:
         """If the planning scene calls the arm's configuration colliding (a contact phase can end with
-        the wrist folded against itself or the hand on the door), move it towards home in joint-space
-        steps of ``step`` rad under joint impedance until the planner accepts it as a start."""
-        home = np.asarray(self.world.robot.spec.home, dtype=float)
-        for _ in range(tries):
-            q, _ = self.world.arm_state()
-            if self.planning_scene.is_free(q):
-                return
-            delta = home - q
-            q_next = q + delta * min(1.0, step / max(np.max(np.abs(delta)), 1e-9))
-            limits = self.world.robot.spec.limits
-            slow = 0.25 * np.asarray(limits.velocity)
-            move = time_parameterize(np.stack([q, q_next]), slow, np.asarray(limits.acceleration or limits.velocity))
-            self._record([execute(self.loop, move, "recover", settle=0.1)])
+        the wrist folded against itself or the forearm against the door it opened), move it under joint
+        impedance to the nearest free configuration, sampled ever wider around it (a start-state
+        'jiggle'): the least motion that gives the planner a start. Walking towards home instead
+        dragged an opened door shut, and the door pushed the opened drawer back in with it."""
+        q, _ = self.world.arm_state()
+        if self.planning_scene.is_free(q):
+            return
+        limits = self.world.robot.spec.limits
+        lower, upper = np.asarray(limits.lower, dtype=float), np.asarray(limits.upper, dtype=float)
+        rng = np.random.default_rng(seed)
+        for radius in radii:
+            nearby = np.clip(q + rng.uniform(-radius, radius, (samples, len(q))), lower, upper)
+            for q_free in nearby[np.argsort(np.max(np.abs(nearby - q), axis=1))]:
+                if self.planning_scene.is_free(q_free):
+                    slow = 0.25 * np.asarray(limits.velocity)
+                    move = time_parameterize(np.stack([q, q_free]), slow,
+                                             np.asarray(limits.acceleration or limits.velocity))
+                    self._record([execute(self.loop, move, "recover", settle=0.1)])
+                    return
 
     def run(self, goal_text: str, goal: Formula, on_step: Callable[[StepReport], None] | None = None) -> RunReport:
         """Plan ``goal`` from the grounded world and execute it; ``on_step`` sees each step's report."""
