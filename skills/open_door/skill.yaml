@@ -93,14 +93,14 @@ components:
     ablation: cip_bc
     episodes: 50
     seed: 0
-    env_steps: 2539
+    env_steps: 2854
     demonstrations: 40
-    eval_success_rate: 1.0
-    wall_time_s: 139.7
+    eval_success_rate: 0.9
+    wall_time_s: 302.54
 files:
   policy:
     path: policy.safetensors
-    sha256: 7d23447353a5f3caf12739e6ddcab30fb2717df6cfc682e2006346cd51598995
+    sha256: 68050c29102f5b06903709d732bb1f1ac2d05364f02f303594cfc6f648215335
     tensors:
       net.0.weight:
       - 256
@@ -119,6 +119,6 @@ files:
       - 13
   initiation:
     path: initiation.json
-    sha256: a9d7692845539c746948f42d7a1536da15dd2b930ddcd0d96a3b88842497fa5d
+    sha256: 3fd95a5871a6d7d1ab71b602ca1fd4a3b75ab1328a311272dc79a51315477a4e
     tensors: {}
 format: 1

@@ -94,14 +94,14 @@ components:
     ablation: cip_bc
     episodes: 50
     seed: 0
-    env_steps: 1356
+    env_steps: 1368
     demonstrations: 40
     eval_success_rate: 1.0
-    wall_time_s: 102.96
+    wall_time_s: 233.1
 files:
   policy:
     path: policy.safetensors
-    sha256: 314c18a05091c54d07ab22282539a3029d309849490982b1562daae70e92f392
+    sha256: 2e8858f71ce12483b95a3b64663778ef7dca94a2bd730b85eada30280fee2e9c
     tensors:
       net.0.weight:
       - 256
@@ -120,6 +120,6 @@ files:
       - 13
   initiation:
     path: initiation.json
-    sha256: 5c730aa418e13d7d224b6c11ca1480100971c131d7bb09daa5efc65a8e9b231c
+    sha256: c0f211dacd6accf1156c56977f88f970dbd7049d6bd32c5b945c18f1facfe5e0
     tensors: {}
 format: 1

@@ -93,14 +93,14 @@ components:
     ablation: cip_bc
     episodes: 50
     seed: 0
-    env_steps: 1766
+    env_steps: 2410
     demonstrations: 10
-    eval_success_rate: 0.9
-    wall_time_s: 137.69
+    eval_success_rate: 1.0
+    wall_time_s: 216.97
 files:
   policy:
     path: policy.safetensors
-    sha256: 327117fa4c74e4f690322caf462c280a9508c7c9641d7bc8cb9860da576866f1
+    sha256: 6ab95c5a7f206185f7c8279dd95d5816473ed4b3c100e4d10951705896277fb2
     tensors:
       net.0.weight:
       - 256
@@ -119,6 +119,6 @@ files:
       - 13
   initiation:
     path: initiation.json
-    sha256: befb5743fa7bfa06ed9374a570a4426effb645fcc15aef0f85eeae3e4e6931de
+    sha256: f255f4b5dacf86f14870171d231882250888f904b67c103c7f07379d344df44f
     tensors: {}
 format: 1

@@ -93,14 +93,14 @@ components:
     ablation: cip_bc
     episodes: 50
     seed: 0
-    env_steps: 1340
+    env_steps: 1361
     demonstrations: 10
     eval_success_rate: 1.0
-    wall_time_s: 100.7
+    wall_time_s: 90.1
 files:
   policy:
     path: policy.safetensors
-    sha256: 04437416191ccfa6853674e113292de60537f842bcf5709a532f0f9b427d50b3
+    sha256: f685f7111753c1614c56ea360e204d6d6eff8613f79fa7ad62bd1d48ebe31a02
     tensors:
       net.0.weight:
       - 256
@@ -119,6 +119,6 @@ files:
       - 13
   initiation:
     path: initiation.json
-    sha256: 836b0a86b590aa5166a63dc928ef2c24577988ef83b486b9885b4f6c9c842642
+    sha256: 407d09a58d477c78a7c5e2f458ba7c61c67596a21c55915ded41a97b76e7f877
     tensors: {}
 format: 1

@@ -93,14 +93,14 @@ components:
     ablation: cip_bc
     episodes: 50
     seed: 0
-    env_steps: 823
+    env_steps: 871
     demonstrations: 10
     eval_success_rate: 1.0
-    wall_time_s: 95.67
+    wall_time_s: 68.53
 files:
   policy:
     path: policy.safetensors
-    sha256: 80105a0ca7fb5e4d80426561811236704f921c6695237ef49b3627b3ae0db365
+    sha256: 8490478b410e0f2c56ecc7ae5df48fc4a1b4a51b4fd6900a1eb87f1a63c1673b
     tensors:
       net.0.weight:
       - 256
@@ -119,6 +119,6 @@ files:
       - 13
   initiation:
     path: initiation.json
-    sha256: 68f6d15283ce8c1dd5af566601defd8cea53935a6fbc89036b3e2273a493b24d
+    sha256: 5429fbbc35e11b53aada0e8016bb716f01e9908e694fe3e99340be77633586a8
     tensors: {}
 format: 1

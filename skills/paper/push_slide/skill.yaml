@@ -96,11 +96,11 @@ components:
     env_steps: 1184
     demonstrations: 10
     eval_success_rate: 1.0
-    wall_time_s: 87.59
+    wall_time_s: 201.73
 files:
   policy:
     path: policy.safetensors
-    sha256: 2effe2c10a46a1a07599c68f5e9edc1a0afd014a1d7f17091877772e90e28b11
+    sha256: abb57ce4fb0d38f8456226fbbb8f720dd9c256aad16462cc04ec9166b34a4171
     tensors:
       net.0.weight:
       - 256
@@ -119,6 +119,6 @@ files:
       - 13
   initiation:
     path: initiation.json
-    sha256: f3f9ffb25b91bdc48daffaf11114954bfe9dd76a5dbb69e053872599ca5dd948
+    sha256: e0ba950f1c0fbd81f8615fa67aca080284e96e8f934bdf229df987a2b22a6cbb
     tensors: {}
 format: 1
