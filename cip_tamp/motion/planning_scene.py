@@ -97,6 +97,19 @@ class PlanningScene:
     def is_free(self, q: np.ndarray) -> bool:
         return not self.checker.in_collision(q)
 
+    def nearest_free(self, q: np.ndarray, seed: int, radii: tuple[float, ...] = (0.02, 0.05, 0.1, 0.2, 0.35),
+                     samples: int = 64) -> np.ndarray | None:
+        """A free configuration near ``q`` (within the joint limits), sampled ever wider and the nearest
+        (max-norm) of the first radius that has one; None if none within the last radius. A start-state
+        'jiggle': the least motion that gives a planner a start from a configuration in contact."""
+        rng = np.random.default_rng(seed)
+        for radius in radii:
+            nearby = np.clip(q + rng.uniform(-radius, radius, (samples, len(q))), self.robot.lower, self.robot.upper)
+            nearest = next((c for c in nearby[np.argsort(np.max(np.abs(nearby - q), axis=1))] if self.is_free(c)), None)
+            if nearest is not None:
+                return nearest
+        return None
+
     def colliding_pairs(self, q: np.ndarray, allowed: frozenset[str] = frozenset()) -> list[tuple[str, str]]:
         """Colliding pairs at ``q`` except robot contacts with the ``allowed`` scene links (``object/link``)."""
         return [(a, b) for a, b in self.checker.colliding_pairs(q)

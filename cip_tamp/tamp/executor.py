@@ -352,28 +352,21 @@ class Executor:
         self._last_tail = None
         return True
 
-    def _step_clear(self, seed: int, radii: tuple[float, ...] = (0.02, 0.05, 0.1, 0.2, 0.35),
-                    samples: int = 64) -> None:
+    def _step_clear(self, seed: int) -> None:
         """If the planning scene calls the arm's configuration colliding (a contact phase can end with
         the wrist folded against itself or the forearm against the door it opened), move it under joint
-        impedance to the nearest free configuration, sampled ever wider around it (a start-state
-        'jiggle'): the least motion that gives the planner a start. Walking towards home instead
-        dragged an opened door shut, and the door pushed the opened drawer back in with it."""
+        impedance to the nearest free configuration (:meth:`PlanningScene.nearest_free`). Walking
+        towards home instead dragged an opened door shut, and the door pushed the opened drawer back in."""
         q, _ = self.world.arm_state()
         if self.planning_scene.is_free(q):
             return
+        q_free = self.planning_scene.nearest_free(q, seed)
+        if q_free is None:
+            return
         limits = self.world.robot.spec.limits
-        lower, upper = np.asarray(limits.lower, dtype=float), np.asarray(limits.upper, dtype=float)
-        rng = np.random.default_rng(seed)
-        for radius in radii:
-            nearby = np.clip(q + rng.uniform(-radius, radius, (samples, len(q))), lower, upper)
-            for q_free in nearby[np.argsort(np.max(np.abs(nearby - q), axis=1))]:
-                if self.planning_scene.is_free(q_free):
-                    slow = 0.25 * np.asarray(limits.velocity)
-                    move = time_parameterize(np.stack([q, q_free]), slow,
-                                             np.asarray(limits.acceleration or limits.velocity))
-                    self._record([execute(self.loop, move, "recover", settle=0.1)])
-                    return
+        slow = 0.25 * np.asarray(limits.velocity)
+        move = time_parameterize(np.stack([q, q_free]), slow, np.asarray(limits.acceleration or limits.velocity))
+        self._record([execute(self.loop, move, "recover", settle=0.1)])
 
     def run(self, goal_text: str, goal: Formula, on_step: Callable[[StepReport], None] | None = None) -> RunReport:
         """Plan ``goal`` from the grounded world and execute it; ``on_step`` sees each step's report."""
