@@ -9,6 +9,7 @@ import pytest
 import torch
 
 from cip_tamp.learning.grasps import NoReachableGrasp, candidate_params, choose_reachable, object_grasps
+from cip_tamp.learning.nstep import NStepWriter
 from cip_tamp.learning.replay import Batch, ReplayBuffer
 from cip_tamp.learning.rewards import RewardConfig, potential, reward
 from cip_tamp.learning.td3 import TD3, TD3Config, bc_loss, q_filter
@@ -50,12 +51,50 @@ def test_replay_buffer_wraps_and_restores():
     assert all(np.array_equal(x, y) for x, y in zip(buf.sample(rng_a, 4), other.sample(rng_b, 4)))
 
 
-def test_td3_learns_a_tiny_control_problem():
+def _filled(n: int, rewards: list[float], terminated: bool) -> ReplayBuffer:
+    buf = ReplayBuffer(1, 1, 100)
+    writer = NStepWriter(buf, n, gamma=0.5)
+    for t, r in enumerate(rewards):
+        writer.add(np.full(1, t), np.full(1, t), r, np.full(1, t + 1), terminated and t == len(rewards) - 1)
+    writer.end_episode()
+    return buf
+
+
+def test_n_step_transitions_sum_rewards_and_stop_at_the_episode_end():
+    buf = _filled(3, [1.0, 2.0, 4.0, 8.0], terminated=True)  # γ = 0.5
+    assert len(buf) == 4 and buf.obs.ravel()[:4].tolist() == [0, 1, 2, 3]
+    assert buf.reward.ravel()[:4].tolist() == [1 + 1 + 1, 2 + 2 + 2, 4 + 4, 8]
+    assert buf.next_obs.ravel()[:4].tolist() == [3, 4, 4, 4]  # a terminal step closes every open window
+    assert buf.steps.ravel()[:4].tolist() == [3, 3, 2, 1] and buf.done.ravel()[:4].tolist() == [0, 1, 1, 1]
+    cut = _filled(3, [1.0, 2.0, 4.0, 8.0], terminated=False)  # the horizon: the short windows bootstrap
+    assert cut.steps.ravel()[:4].tolist() == [3, 3, 2, 1] and cut.done.ravel()[:4].tolist() == [0, 0, 0, 0]
+    one = _filled(1, [1.0, 2.0], terminated=True)  # n = 1 is the plain one-step buffer
+    assert one.reward.ravel()[:2].tolist() == [1.0, 2.0] and one.steps.ravel()[:2].tolist() == [1, 1]
+
+
+def test_the_critic_bootstraps_with_gamma_to_the_steps_a_transition_spans():
+    agent = TD3(1, 1, TD3Config(hidden=(4,), gamma=0.5, policy_noise=0.0, critic_lr=1e-9))
+    for net in (agent.critic_target.q1, agent.critic_target.q2):  # Q' = 1 everywhere
+        for p in net.parameters():
+            torch.nn.init.zeros_(p)
+        with torch.no_grad():
+            net[-1].bias.fill_(1.0)
+    for p in agent.critic.parameters():  # Q = 0 everywhere, so the loss is 2 · mean(target²)
+        torch.nn.init.zeros_(p)
+    ones = np.ones((2, 1), np.float32)
+    batch = Batch(ones, ones, 0 * ones, ones, 0 * ones, np.array([[1.0], [3.0]], np.float32))
+    loss = agent.update(batch)["critic_loss"]
+    assert loss == pytest.approx(2 * (0.5 ** 2 + 0.125 ** 2) / 2)
+
+
+@pytest.mark.parametrize("n_step", [1, 3])
+def test_td3_learns_a_tiny_control_problem(n_step: int):
     """Drive x to 0: x' = x + 0.2 a, r = -x'^2, 20-step episodes; a random policy scores about -5."""
     torch.manual_seed(0)
     rng = np.random.default_rng(0)
-    agent = TD3(1, 1, TD3Config(hidden=(64, 64), actor_lr=1e-3, critic_lr=1e-3, gamma=0.9))
+    agent = TD3(1, 1, TD3Config(hidden=(64, 64), actor_lr=1e-3, critic_lr=1e-3, gamma=0.9, n_step=n_step))
     buf = ReplayBuffer(1, 1, 10_000)
+    writer = NStepWriter(buf, n_step, agent.config.gamma)
 
     def episode(explore: bool) -> float:
         x, ret = rng.uniform(-1, 1, 1).astype(np.float32), 0.0
@@ -66,10 +105,11 @@ def test_td3_learns_a_tiny_control_problem():
             nx = np.clip(x + 0.2 * a, -1.5, 1.5).astype(np.float32)
             r = -float(nx[0] ** 2)
             if explore:
-                buf.add(x, a, r, nx, False)
+                writer.add(x, a, r, nx, False)
                 if len(buf) >= 200:
                     agent.update(buf.sample(rng, 64))
             x, ret = nx, ret + r
+        writer.end_episode()
         return ret
 
     for _ in range(75):

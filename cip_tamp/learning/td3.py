@@ -1,7 +1,8 @@
 """TD3 (Fujimoto et al. 2018) with a behaviour-cloning loss behind a Q-filter (Nair et al. 2018).
 
-Critic: twin Q networks regress to r + γ(1 − done) min_i Q'_i(s′, clip(π'(s′) + clip(ε, −c, c), −1, 1)),
-ε ~ N(0, σ̃²) (target policy smoothing). Actor, every ``policy_delay`` critic steps:
+Critic: twin Q networks regress to r + γᵐ(1 − done) min_i Q'_i(s′, clip(π'(s′) + clip(ε, −c, c), −1, 1)),
+ε ~ N(0, σ̃²) (target policy smoothing), where a transition spans m env steps (``n_step``, r the
+discounted sum of its rewards; :mod:`cip_tamp.learning.nstep`). Actor, every ``policy_delay`` critic steps:
     L_π = −λ_RL mean Q₁(s, π(s)) / mean|Q₁| + λ_BC · mean_demo 1[Q₁(s_d, a_d) > Q₁(s_d, π(s_d))] ‖π(s_d) − a_d‖²
 The Q-filter keeps cloning a demonstrated action only where the critic rates it above the policy's own,
 so poor demonstrations stop pulling the policy once it is better; dividing the RL term by mean|Q| (as in
@@ -37,6 +38,7 @@ class TD3Config:
     actor_lr: float = 3e-4
     critic_lr: float = 3e-4
     gamma: float = 0.99
+    n_step: int = 1  # env steps summed per transition before the critic bootstraps
     tau: float = 0.005  # Polyak rate of the targets
     policy_noise: float = 0.2  # target smoothing σ̃
     noise_clip: float = 0.5
@@ -125,11 +127,12 @@ class TD3:
         """One critic step, and every ``policy_delay`` an actor step; ``bc_only`` (pre-training on the
         demonstrations, while the critic knows nothing yet) makes that actor step plain behaviour cloning."""
         cfg = self.config
-        obs, action, reward, next_obs, done = _tensors(batch)
+        obs, action, reward, next_obs, done = _tensors(batch[:5])
+        discount = cfg.gamma if batch.steps is None else cfg.gamma ** torch.as_tensor(batch.steps)
         with torch.no_grad():
             noise = (torch.randn_like(action) * cfg.policy_noise).clamp(-cfg.noise_clip, cfg.noise_clip)
             next_action = (self.actor_target(next_obs) + noise).clamp(-1.0, 1.0)
-            target = reward + cfg.gamma * (1.0 - done) * torch.min(*self.critic_target(next_obs, next_action))
+            target = reward + discount * (1.0 - done) * torch.min(*self.critic_target(next_obs, next_action))
         q1, q2 = self.critic(obs, action)
         critic_loss = nn.functional.mse_loss(q1, target) + nn.functional.mse_loss(q2, target)
         self.critic_opt.zero_grad()

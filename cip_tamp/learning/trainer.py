@@ -29,6 +29,7 @@ from cip_tamp.learning.envs import ACTION_NAMES, OBSERVATION_NAMES, CipEnv
 from cip_tamp.learning.experts import ArticulationExpert
 from cip_tamp.learning.grasps import NoReachableGrasp
 from cip_tamp.learning.head import StartMode
+from cip_tamp.learning.nstep import NStepWriter
 from cip_tamp.learning.replay import ReplayBuffer
 from cip_tamp.learning.rewards import RewardConfig
 from cip_tamp.learning.skill_io import save_trained_skill
@@ -149,6 +150,7 @@ class Trainer:
         self.buffer = ReplayBuffer(obs_dim, act_dim, args.buffer_size)
         self.demos_wanted = self.ablation.demos if args.demos < 0 else args.demos
         self.demo = ReplayBuffer(obs_dim, act_dim, max(1, 10 * self.task.horizon * self.demos_wanted))
+        self.writer = NStepWriter(self.buffer, args.td3.n_step, args.td3.gamma)
         self.rng = np.random.default_rng(args.seed)
         self.state = RunState()
         self.env: CipEnv | None = None
@@ -212,9 +214,12 @@ class Trainer:
                     break
             if info["success"]:
                 self.state.demos += 1
+                demo_writer = NStepWriter(self.demo, self.args.td3.n_step, self.args.td3.gamma)
                 for o, a, executed, r, o2, term in steps:
-                    self.buffer.add(o, executed, r, o2, term)
-                    self.demo.add(o, a, r, o2, term)
+                    self.writer.add(o, executed, r, o2, term)
+                    demo_writer.add(o, a, r, o2, term)
+                self.writer.end_episode()
+                demo_writer.end_episode()
         self.state.initiation = env.initiation.to_dict()
         for _ in range(self.args.pretrain_updates if len(self.demo) else 0):
             self.agent.update(self.demo.sample(self.rng, self.args.batch_size),
@@ -230,7 +235,7 @@ class Trainer:
         return 0 if len(self.demo) else self.args.learning_starts
 
     def _on_step(self, obs, a, r, next_obs, terminated) -> None:
-        self.buffer.add(obs, a, r, next_obs, terminated)
+        self.writer.add(obs, a, r, next_obs, terminated)
         self.state.env_steps += 1
         if self.state.env_steps < self._learning_starts():
             return
@@ -263,6 +268,7 @@ class Trainer:
                    desc=f"{args.task}-{args.ablation}-{args.seed}", unit="ep")
         while self.state.episode < args.episodes:
             row = run_episode(self.env, self._act, episode_seed(args.seed, self.state.episode), on_step=self._on_step)
+            self.writer.end_episode()
             self.state.episode += 1
             self.state.episodes.append({"episode": self.state.episode, **row})
             bar.update(1)
