@@ -48,6 +48,8 @@ def test_smoke_run_with_demonstrations_writes_metrics_and_a_skill(tmp_path):
     assert skill.spec.name == "push_slide" and skill.initiation_data["outcomes"]
     action = skill.policy(np.zeros(len(OBSERVATION_NAMES), np.float32))
     assert action.shape == (13,) and np.all(np.abs(action) <= 1.0)
+    best = load_skill(out / "best_skill")  # one evaluation: the best so far is the last
+    assert best.spec.components["training"] == skill.spec.components["training"]
 
 
 def test_resume_without_a_checkpoint_is_a_one_line_error(tmp_path):
@@ -76,9 +78,13 @@ def test_killed_run_resumes_to_the_same_numbers(tmp_path):
     assert state.episode == 4
     assert rows(killed / "episodes.csv") == rows(whole / "episodes.csv")
     assert rows(killed / "metrics.csv") == rows(whole / "metrics.csv")
-    a = load_skill(whole / "skill").weights
-    b = load_skill(killed / "skill").weights
-    assert all(torch.equal(a[k], b[k]) for k in a)
+    for folder in ("skill", "best_skill"):
+        a, b = load_skill(whole / folder), load_skill(killed / folder)
+        assert all(torch.equal(a.weights[k], b.weights[k]) for k in a.weights)
+    rates = [float(r["success_rate"]) for r in rows(whole / "metrics.csv")]
+    best = load_skill(whole / "best_skill").spec.components["training"]
+    assert best["eval_success_rate"] == max(rates)
+    assert best["episodes"] == 2 * (1 + rates.index(max(rates)))  # the first evaluation at the best rate
 
 
 def test_train_args_validate_the_schedule():

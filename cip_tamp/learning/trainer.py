@@ -40,6 +40,7 @@ from cip_tamp.schema import require, to_dict
 METRICS = "metrics.csv"
 RUN_JSON = "run.json"  # the TrainArgs, so plots and sweeps know what a folder holds
 EPISODES = "episodes.csv"
+BEST_SKILL = "best_skill"  # the actor of the best evaluation so far (evaluations swing; skill/ is the last)
 EVAL_SEED = 1_000_000_000  # eval scenes: EVAL_SEED + i, the same for every run and evaluation
 
 
@@ -51,7 +52,7 @@ class TrainArgs:
     ablation: str = "cip_bc"  # e2e, head, safety, mv, cip, cip_bc, e2e_bc
     episodes: int = 50  # training episodes (demonstrations not counted)
     seed: int = 0
-    out: str = "runs/door-cip_bc-0"  # run folder: metrics.csv, episodes.csv, checkpoint.pt, skill/
+    out: str = "runs/door-cip_bc-0"  # run folder: metrics.csv, episodes.csv, checkpoint.pt, skill/, best_skill/
     resume: bool = False  # continue the run in ``out`` from its checkpoint
     eval_every: int = 10  # episodes between evaluations
     eval_episodes: int = 10
@@ -273,10 +274,13 @@ class Trainer:
             self.state.episodes.append({"episode": self.state.episode, **row})
             bar.update(1)
             if self.state.episode % args.checkpoint_every == 0 or self.state.episode == args.episodes:
-                if self.state.episode % args.eval_every == 0 or self.state.episode == args.episodes:
+                evaluated = self.state.episode % args.eval_every == 0 or self.state.episode == args.episodes
+                if evaluated:
                     self.state.metrics.append(self._eval_row(t0))
                     bar.set_postfix(eval=self.state.metrics[-1]["success_rate"])
                 self._fresh_env()
+                if evaluated and self._best_so_far():
+                    self.save_skill(self.out / BEST_SKILL)
                 self.state.wall_time += time.perf_counter() - t0
                 t0 = time.perf_counter()
                 self._checkpoint()
@@ -284,6 +288,11 @@ class Trainer:
         self.save_skill()
         self.env.close()
         return self.state
+
+    def _best_so_far(self) -> bool:
+        """Did the latest evaluation beat every earlier one (the first always does)?"""
+        *earlier, latest = (row["success_rate"] for row in self.state.metrics)
+        return all(latest > rate for rate in earlier)
 
     def save_skill(self, folder: Path | None = None) -> Path:
         """The current actor and UCB statistics as a skill (default ``<out>/skill``)."""
