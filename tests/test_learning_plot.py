@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import argparse
 import csv
 import json
 from pathlib import Path
@@ -10,7 +11,9 @@ import numpy as np
 import pytest
 
 from cip_tamp.cli.main import main
+from cip_tamp.cli.sweep import add_arguments
 from cip_tamp.errors import CipTampError
+from cip_tamp.learning.cli_args import dataclass_from_args
 from cip_tamp.learning.plot import load_curves, summary
 from cip_tamp.learning.sweep import SweepArgs, aggregate, plan, run_folder
 
@@ -56,3 +59,11 @@ def test_sweep_skips_finished_runs_and_resumes_started_ones(tmp_path):
     assert todo == {"door-cip-1": False, "door-e2e-0": False, "door-e2e-1": True}
     text = aggregate(args).read_text()
     assert "door,cip,1,20,0.900 ± 0.000" in text and (tmp_path / "curves.png").exists()
+
+
+def test_sweep_passes_its_td3_options_to_every_run(tmp_path):
+    parser = argparse.ArgumentParser()
+    add_arguments(parser)
+    args = dataclass_from_args(SweepArgs, parser.parse_args(["--tasks", "door", "--ablations", "cip", "--seeds", "2",
+                                                            "--td3-n-step", "3", "--out", str(tmp_path)]))
+    assert [(a.seed, a.td3.n_step) for a in plan(args)] == [(0, 3), (1, 3)]

@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import csv
 import io
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
@@ -20,6 +20,7 @@ from cip_tamp.atomic import write_bytes
 from cip_tamp.learning.checkpoint import CHECKPOINT
 from cip_tamp.learning.plot import load_curves, plot_curves
 from cip_tamp.learning.tasks import ABLATIONS, ablation, task
+from cip_tamp.learning.td3 import TD3Config
 from cip_tamp.learning.trainer import METRICS, TrainArgs, train
 from cip_tamp.schema import require
 
@@ -37,6 +38,7 @@ class SweepArgs:
     out: str = "runs/sweep"  # one folder per run, plus summary.csv and curves.png
     address: str = ""  # Ray cluster address ('auto', 'ray://host:10001'); empty: a local Ray
     parallel: int = 1  # runs at once on a local Ray (this machine: 1, its 2 cores are shared)
+    td3: TD3Config = field(default_factory=TD3Config)  # the same TD3 options for every run (--td3-...)
 
     def __post_init__(self) -> None:
         for t in self.tasks:
@@ -67,8 +69,8 @@ def plan(args: SweepArgs) -> list[TrainArgs]:
                 folder = run_folder(args, t, a, seed)
                 if not finished(folder, args.episodes):
                     todo.append(TrainArgs(task=t, ablation=a, episodes=args.episodes, seed=seed, out=str(folder),
-                                          eval_every=args.eval_every, eval_episodes=args.eval_episodes, resume=(folder / CHECKPOINT).exists(),
-                                          progress=False))
+                                          eval_every=args.eval_every, eval_episodes=args.eval_episodes,
+                                          resume=(folder / CHECKPOINT).exists(), progress=False, td3=args.td3))
     return todo
 
 
