@@ -93,14 +93,14 @@ components:
     ablation: cip_bc
     episodes: 50
     seed: 0
-    env_steps: 2410
+    env_steps: 2779
     demonstrations: 10
     eval_success_rate: 1.0
-    wall_time_s: 216.97
+    wall_time_s: 138.58
 files:
   policy:
     path: policy.safetensors
-    sha256: 6ab95c5a7f206185f7c8279dd95d5816473ed4b3c100e4d10951705896277fb2
+    sha256: 0fb994ffd872a40045303755d590b1653c932566097d1c1708390a794e93ce0e
     tensors:
       net.0.weight:
       - 256
@@ -119,6 +119,6 @@ files:
       - 13
   initiation:
     path: initiation.json
-    sha256: f255f4b5dacf86f14870171d231882250888f904b67c103c7f07379d344df44f
+    sha256: b5bcb848fb69bb09b5b0d688f3ef0cbf6e522e772d058b593df32e84e35c9335
     tensors: {}
 format: 1
