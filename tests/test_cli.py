@@ -42,6 +42,8 @@ def test_info_lists_robots():
 
 @pytest.mark.parametrize("args, message", [
     (("train", "--task", "door", "--demos", "-5"), "--demos: expected -1"),
+    (("train", "--task", "door", "--td3-n-step", "0"), "--td3-n-step: expected at least 1"),
+    (("sweep", "--tasks", "door", "--td3-n-step", "0", "--dry-run"), "--td3-n-step: expected at least 1"),
     (("evaluate", "--domain", "kitchen", "--goal", "(open drawer1)", "--max-grasps", "0"), "--max-grasps: expected at least 1"),
 ])
 def test_an_option_value_out_of_range_is_one_line_exit_2(args, message, tmp_path):

@@ -13,6 +13,8 @@ import inspect
 import typing
 from typing import Any, TypeVar
 
+from cip_tamp.schema import InvalidField
+
 T = TypeVar("T")
 
 
@@ -56,4 +58,7 @@ def dataclass_from_args(cls: type[T], args: argparse.Namespace, prefix: str = ""
         elif hasattr(args, dest):
             value: Any = getattr(args, dest)
             values[f.name] = tuple(value) if typing.get_origin(tp) is tuple else value
-    return cls(**values)
+    try:
+        return cls(**values)
+    except InvalidField as err:  # name the option as typed: a nested field's is prefixed (--td3-n-step)
+        raise InvalidField(prefix + err.field, err.problem) from None

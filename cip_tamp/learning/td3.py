@@ -53,6 +53,7 @@ class TD3Config:
         require(0.0 < self.gamma <= 1.0, "gamma", "expected a discount in (0, 1]")
         require(0.0 < self.tau <= 1.0, "tau", "expected a Polyak rate in (0, 1]")
         require(self.policy_delay >= 1, "policy_delay", "expected at least 1")
+        require(self.n_step >= 1, "n_step", "expected at least 1 env step per transition")
         require(self.bc_weight >= 0.0, "bc_weight", "expected a non-negative weight")
         require(self.rl_weight > 0.0, "rl_weight", "expected a positive weight")
         require(self.bc_anchor >= 0.0, "bc_anchor", "expected a non-negative weight")
