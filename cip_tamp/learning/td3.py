@@ -38,7 +38,9 @@ class TD3Config:
     actor_lr: float = 3e-4
     critic_lr: float = 3e-4
     gamma: float = 0.99
-    n_step: int = 1  # env steps summed per transition before the critic bootstraps
+    # env steps summed per transition before the critic bootstraps; 5, not 1: without demonstrations
+    # it learned 17 of 18 task-seed runs to >= 0.8 (one-step 15), with them as many as one-step did
+    n_step: int = 5
     tau: float = 0.005  # Polyak rate of the targets
     policy_noise: float = 0.2  # target smoothing σ̃
     noise_clip: float = 0.5
