@@ -87,7 +87,7 @@ def test_the_critic_bootstraps_with_gamma_to_the_steps_a_transition_spans():
     assert loss == pytest.approx(2 * (0.5 ** 2 + 0.125 ** 2) / 2)
 
 
-@pytest.mark.parametrize("n_step", [1, 3])
+@pytest.mark.parametrize("n_step", [1, 3, 5])
 def test_td3_learns_a_tiny_control_problem(n_step: int):
     """Drive x to 0: x' = x + 0.2 a, r = -x'^2, 20-step episodes; a random policy scores about -5."""
     torch.manual_seed(0)
