@@ -50,6 +50,7 @@ def test_smoke_run_with_demonstrations_writes_metrics_and_a_skill(tmp_path):
     assert action.shape == (13,) and np.all(np.abs(action) <= 1.0)
     best = load_skill(out / "best_skill")  # one evaluation: the best so far is the last
     assert best.spec.components["training"] == skill.spec.components["training"]
+    assert skill.spec.components["training"]["n_step"] == TD3Config().n_step  # how to train it again
 
 
 def test_resume_without_a_checkpoint_is_a_one_line_error(tmp_path):

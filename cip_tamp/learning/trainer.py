@@ -300,6 +300,7 @@ class Trainer:
         last = self.state.metrics[-1] if self.state.metrics else {}
         training = {"ablation": self.args.ablation, "episodes": self.state.episode, "seed": self.args.seed,
                     "env_steps": self.state.env_steps, "demonstrations": self.state.demos,
+                    "n_step": self.args.td3.n_step,
                     "eval_success_rate": last.get("success_rate"), "wall_time_s": last.get("wall_time")}
         save_trained_skill(folder, self.task, self.args.ablation, self.agent.actor, self.args.td3.hidden,
                            self.state.initiation, training)
