@@ -43,6 +43,7 @@ def test_info_lists_robots():
 @pytest.mark.parametrize("args, message", [
     (("train", "--task", "door", "--demos", "-5"), "--demos: expected -1"),
     (("train", "--task", "door", "--td3-n-step", "0"), "--td3-n-step: expected at least 1"),
+    (("train", "--task", "door", "--ucb-c", "-1"), "--ucb-c: expected a non-negative"),
     (("sweep", "--tasks", "door", "--td3-n-step", "0", "--dry-run"), "--td3-n-step: expected at least 1"),
     (("evaluate", "--domain", "kitchen", "--goal", "(open drawer1)", "--max-grasps", "0"), "--max-grasps: expected at least 1"),
 ])

@@ -37,7 +37,7 @@ def rows(path: Path, drop: tuple[str, ...] = ("wall_time",)) -> list[dict]:
 
 def test_smoke_run_with_demonstrations_writes_metrics_and_a_skill(tmp_path):
     out = tmp_path / "run"
-    state = train(small(out, ablation="cip_bc", episodes=2, pretrain_updates=20, bc_warmup_steps=10))
+    state = train(small(out, ablation="cip_bc", episodes=2, pretrain_updates=20, bc_warmup_steps=10, ucb_c=2.0))
     assert state.demos >= 1 and state.episode == 2
     metrics = rows(out / "metrics.csv", drop=())
     assert [int(r["episode"]) for r in metrics] == [2]
@@ -46,6 +46,7 @@ def test_smoke_run_with_demonstrations_writes_metrics_and_a_skill(tmp_path):
     assert json.loads((out / "run.json").read_text())["ablation"] == "cip_bc"
     skill = bind_policy(load_skill(out / "skill"))
     assert skill.spec.name == "push_slide" and skill.initiation_data["outcomes"]
+    assert skill.initiation_data["c"] == 2.0  # the bandit's exploration weight travels with the skill
     action = skill.policy(np.zeros(len(OBSERVATION_NAMES), np.float32))
     assert action.shape == (13,) and np.all(np.abs(action) <= 1.0)
     best = load_skill(out / "best_skill")  # one evaluation: the best so far is the last

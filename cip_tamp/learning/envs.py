@@ -66,7 +66,7 @@ class CipEnv(gym.Env):
 
     def __init__(self, task_name: str, ablation_name: str, start_mode: StartMode = "teleport",
                  reward_config: RewardConfig | None = None, learn_initiation: bool = True,
-                 robot: str = "panda") -> None:
+                 robot: str = "panda", ucb_c: float = 1.0) -> None:
         self.task, self.ablation = task(task_name), ablation(ablation_name)
         self.start_mode, self.learn_initiation = start_mode, learn_initiation
         self.reward_config = reward_config or RewardConfig()
@@ -75,7 +75,7 @@ class CipEnv(gym.Env):
         cfg = dataclasses.replace(cfg, safety=dataclasses.replace(cfg.safety, enabled=self.ablation.safety))
         self.loop = ControlLoop(self.world, cfg)
         self.profile = load_profile("default")
-        self.initiation = GraspInitiationSet(object_grasps(self._handle_link(), self.task.grasp_pitches))
+        self.initiation = GraspInitiationSet(object_grasps(self._handle_link(), self.task.grasp_pitches), ucb_c)
         home = self.ablation.start == "home"
         self.horizon = HOME_HORIZON_FACTOR * self.task.horizon if home else self.task.horizon
         never = self.horizon + 1  # e2e holds nothing at first: no contact-lost or stuck test

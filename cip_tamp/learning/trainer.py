@@ -66,6 +66,7 @@ class TrainArgs:
     demos: int = -1  # expert demonstrations to collect (-1: the ablation's own count, 10 for *_bc)
     demo_tries: int = 30  # expert episodes tried at most per 10 demonstrations wanted
     exploration_noise: float = 0.1
+    ucb_c: float = 1.0  # exploration weight c of the UCB over start grasps (cip, cip_bc)
     batch_size: int = 256
     demo_batch_size: int = 64
     buffer_size: int = 200_000
@@ -79,6 +80,7 @@ class TrainArgs:
         for name in ("episodes", "eval_every", "eval_episodes", "checkpoint_every", "batch_size", "threads"):
             require(getattr(self, name) >= 1, name, "expected at least 1")
         require(self.demos >= -1, "demos", "expected -1 (the ablation's count) or a count")
+        require(self.ucb_c >= 0.0, "ucb_c", "expected a non-negative exploration weight")
         require(self.eval_every % self.checkpoint_every == 0, "eval_every",
                 f"expected a multiple of checkpoint_every ({self.checkpoint_every})")
 
@@ -183,7 +185,7 @@ class Trainer:
             self.state.initiation = self.env.initiation.to_dict()
             self.env.close()
         self.env = CipEnv(self.args.task, self.args.ablation, start_mode=self.args.train_start,
-                          reward_config=RewardConfig(gamma=self.args.td3.gamma))
+                          reward_config=RewardConfig(gamma=self.args.td3.gamma), ucb_c=self.args.ucb_c)
         if self.state.initiation:
             self.env.initiation = GraspInitiationSet.from_dict(self.state.initiation)
         return self.env
