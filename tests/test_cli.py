@@ -51,3 +51,13 @@ def test_an_option_value_out_of_range_is_one_line_exit_2(args, message, tmp_path
     out = _cli(*args, "--out", str(tmp_path / "x")) if args[0] == "train" else _cli(*args)
     assert out.returncode == 2
     assert out.stderr.count("\n") == 1 and message in out.stderr
+
+
+@pytest.mark.parametrize("args, message", [
+    (("train", "--task", "door", "--ucb-c", "abc"), "argument --ucb-c: invalid float value: 'abc'"),
+    (("frobnicate",), "invalid choice: 'frobnicate'"),
+])
+def test_a_malformed_command_line_is_one_line_exit_2(args, message):
+    out = _cli(*args)
+    assert out.returncode == 2
+    assert out.stderr.count("\n") == 1 and message in out.stderr and "--help" in out.stderr

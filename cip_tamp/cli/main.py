@@ -11,6 +11,7 @@ from __future__ import annotations
 import argparse
 import importlib
 import sys
+import typing
 
 from cip_tamp import __version__
 from cip_tamp.errors import CipTampError
@@ -32,9 +33,17 @@ COMMANDS: dict[str, tuple[str, str]] = {
 }
 
 
+class OneLineErrors(argparse.ArgumentParser):
+    """argparse, but a bad option is one line on stderr (exit 2) instead of the whole usage block;
+    subcommand parsers inherit it, since ``add_subparsers`` builds them with the parent's class."""
+
+    def error(self, message: str) -> typing.NoReturn:
+        self.exit(2, f"{self.prog}: error: {message} (see {self.prog} --help)\n")
+
+
 def build_parser(selected: str | None = None) -> argparse.ArgumentParser:
     """The parser; the full options of ``selected`` (every command's when None) are loaded."""
-    parser = argparse.ArgumentParser(
+    parser = OneLineErrors(
         prog="cip-tamp", description="Task and motion planning over learned Composable Interaction Primitives.")
     parser.add_argument("--version", action="version", version=f"cip-tamp {__version__}")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", required=True)
