@@ -55,6 +55,7 @@ def test_an_option_value_out_of_range_is_one_line_exit_2(args, message, tmp_path
 
 @pytest.mark.parametrize("args, message", [
     (("train", "--task", "door", "--ucb-c", "abc"), "argument --ucb-c: invalid float value: 'abc'"),
+    (("train", "--task", "door", "--action-frame", "hand"), "argument --action-frame: invalid choice: 'hand'"),
     (("frobnicate",), "invalid choice: 'frobnicate'"),
 ])
 def test_a_malformed_command_line_is_one_line_exit_2(args, message):

@@ -58,6 +58,49 @@ def test_action_scales_and_round_trip():
         decode_action(np.full(13, np.nan), X)
 
 
+def test_a_tcp_frame_action_moves_and_stiffens_along_the_hands_axes():
+    """The same action in the hand's axes: Δp and Δθ rotate with the hand, encode inverts decode, and
+    the stiffness diagonal lies along the hand's axes (an isotropic one is the same in both frames)."""
+    X = pin.SE3(pin.exp3(np.array([0.3, -1.2, 0.8])), np.array([0.4, 0.1, 0.3]))
+    a = np.array([1, -0.4, 0.5, 0.2, -0.6, 0.3, -1, 0, 1, 1, -1, 0, 0.3])
+    tcp = ActionConfig(frame="tcp")
+    t = decode_action(a, X, tcp)
+    R = X.rotation
+    assert np.allclose(t.X_WD.translation - X.translation, R @ (0.025 * a[:3]))
+    assert np.allclose(pin.log3(X.rotation.T @ t.X_WD.rotation), 0.25 * a[3:6])  # about the hand's axes
+    assert np.allclose(t.axes, R) and decode_action(a, X).axes is None
+    assert np.allclose(encode_action(X, t.X_WD, t.kp, t.kr, t.gripper, tcp), a)
+    iso = np.r_[0.4, -0.2, 0.1, 0, 0, 0, np.full(6, 0.5), 1.0]
+    assert np.allclose(encode_action(X, decode_action(iso, X).X_WD, np.full(3, 225.0), np.full(3, 225.0), 1.0,
+                                     tcp)[:3], R.T @ iso[:3])
+
+
+def test_the_stiffness_floor_is_where_the_action_range_starts():
+    """Action −1 is ``min_stiffness``, +1 ``max_stiffness``; encode inverts it and clips below the floor."""
+    X = pin.SE3(np.eye(3), np.array([0.4, 0.1, 0.3]))
+    floor = ActionConfig(min_stiffness=10.0)
+    t = decode_action(np.r_[np.zeros(6), -1, 0, 1, -1, 0, 1, 0], X, floor)
+    assert np.allclose(t.stiffness, [10, 155, 300, 10, 155, 300])
+    assert np.allclose(encode_action(X, X, t.kp, t.kr, 0.0, floor)[6:12], [-1, 0, 1, -1, 0, 1])
+    assert np.allclose(encode_action(X, X, np.zeros(3), np.zeros(3), 0.0, floor)[6:12], -1.0)
+    for bad, field in (({"min_stiffness": 300.0}, "min_stiffness"), ({"frame": "hand"}, "frame")):
+        with pytest.raises(ConfigError) as err:
+            from_dict(ActionConfig, bad)
+        assert err.value.field == field
+
+
+def test_osc_with_tcp_frame_stiffness_pulls_along_the_hand_only(arm):
+    """Stiff along the hand's z, limp across it: at rest, an error along the hand's x and z
+    accelerates the TCP along the hand's z alone (K = R diag(k) Rᵀ)."""
+    q = np.array([0.3, -0.5, 0.2, -2.0, 0.1, 1.8, 0.5])
+    dyn = arm.at(q, np.zeros(7))
+    a = np.r_[1.0, 0.0, -1.0, np.zeros(3), -1.0, -1.0, 1.0, -np.ones(3), 0.0]
+    target = decode_action(a, dyn.X_WT, ActionConfig(frame="tcp"))
+    acc = (dyn.J @ dyn.Minv @ osc_torque(dyn, target).task)[:3]
+    z = dyn.X_WT.rotation[:, 2]
+    assert np.allclose(acc, 300.0 * -0.025 * z, atol=1e-6)
+
+
 def test_dynamics_match_the_robot_model(panda, arm):
     rng = np.random.default_rng(0)
     for _ in range(10):
@@ -166,7 +209,7 @@ def test_termination_reasons_on_plain_evidence(panda):
 
 def test_control_config_loads_and_rejects_bad_values():
     cfg = load_control_config("panda")
-    assert cfg.safety.sigma1 == 0.3 and cfg.safety.sigma2 == 0.2 and cfg.action == ActionConfig()
+    assert cfg.safety.sigma1 == 0.3 and cfg.safety.sigma2 == 0.2 and cfg.action == ActionConfig(min_stiffness=10.0)
     assert load_control_config("no-such-robot") == ControlConfig()
     with pytest.raises(ConfigError, match="safety.sigma1.*sigma1 > sigma2"):
         from_dict(ControlConfig, {"safety": {"sigma1": 0.1}}, "x.yaml")

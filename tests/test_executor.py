@@ -29,8 +29,10 @@ def _example(name: str):
 
 
 @pytest.mark.slow
-def test_registered_scripted_skill_opens_the_drawer(tmp_path):
-    report = _example("scripted_skill").main(seed=0, out=tmp_path)
+@pytest.mark.parametrize("frame", ["world", "tcp"])
+def test_registered_scripted_skill_opens_the_drawer(tmp_path, frame):
+    """Also: the executor reads π's actions in the frame the skill's spec names."""
+    report = _example("scripted_skill").main(seed=0, out=tmp_path, frame=frame)
     assert report.success and report.plan[0] == "pull_drawer_scripted drawer1"
     step = report.steps[-1]  # a failed first try (e.g. no head plan to any grasp) is replanned
     assert step.phase == "done" and step.effects_hold and step.candidates > 0

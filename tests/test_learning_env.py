@@ -109,8 +109,9 @@ def test_the_expert_opens_the_door_from_the_grasp_training_settles_on():
 def test_sigma_keeps_a_wrist_off_its_limit_while_the_hand_holds_the_handle():
     """A saturated action, as an early actor sends, from the door's grasp 11: the held handle closes
     the chain and the task's torque on the other joints used to drive joint 5 through σ2's restoring
-    torque to B's 5° margin (scenes 0, 2, 3). σ must stop it there."""
-    env = CipEnv("door", "cip", learn_initiation=False)
+    torque to B's 5° margin (scenes 0, 2, 3). σ must stop it there. (The action is in world axes, where
+    it was recorded.)"""
+    env = CipEnv("door", "cip", learn_initiation=False, action_frame="world")
     env.initiation.bandit.successes[11] = env.initiation.bandit.tries[11] = 1
     action = np.array([-0.78, -0.7, 0.96, 0.66, -0.28, -0.94, -0.47, 0.1, 0.93, -0.95, 0.44, 0.92, 1.0])
     try:
@@ -140,3 +141,4 @@ def test_stable_baselines3_td3_trains_one_of_our_envs(tmp_path):
         assert env.action_space.contains(action)
     finally:
         env.close()
+

@@ -52,6 +52,8 @@ def test_smoke_run_with_demonstrations_writes_metrics_and_a_skill(tmp_path):
     best = load_skill(out / "best_skill")  # one evaluation: the best so far is the last
     assert best.spec.components["training"] == skill.spec.components["training"]
     assert skill.spec.components["training"]["n_step"] == TD3Config().n_step  # how to train it again
+    reading = skill.spec.action.config  # the executor reads π's actions as it learned to write them
+    assert reading.frame == "tcp" and reading.min_stiffness == 10.0
 
 
 def test_resume_without_a_checkpoint_is_a_one_line_error(tmp_path):

@@ -14,6 +14,7 @@ import yaml
 from safetensors.torch import save_file
 from skill_fixtures import open_door, open_drawer, spec, write_kitchen_skills, write_skill
 
+from cip_tamp.action_config import ActionConfig
 from cip_tamp.cip import CIP, Skill, SkillFileError, SkillSpec, load_skill, save_skill
 from cip_tamp.errors import ConfigError, UnknownNameError
 from cip_tamp.tamp import DuplicateSkillError, SkillLibrary
@@ -44,6 +45,17 @@ def test_round_trip(tmp_path):
     assert all(torch.equal(v, skill.weights[k]) for k, v in mlp(3).state_dict().items())
     assert skill.initiation_data == {"attempts": [1], "grasps": [[0.1, 0.2, 0.3]], "successes": [1]}
     assert skill.success(0.9) and not skill.success(0.5)
+
+
+def test_the_action_reading_is_kept_and_older_skills_read_as_they_were_trained(tmp_path):
+    """A skill trained in the hand's axes with a stiffness floor must run that way; one written before
+    the reading was recorded was trained in world axes without a floor."""
+    old = write_skill(tmp_path / "old", open_drawer())
+    _rewrite_yaml(old, lambda d: d["action"].pop("config"))
+    assert load_skill(old).spec.action.config == ActionConfig(frame="world", min_stiffness=0.0)
+    reading = ActionConfig(frame="tcp", min_stiffness=10.0)
+    new = dataclasses.replace(open_drawer(), action=dataclasses.replace(open_drawer().action, config=reading))
+    assert load_skill(write_skill(tmp_path / "new", new)).spec.action.config == reading
 
 
 def test_skill_without_weights(tmp_path):
@@ -126,6 +138,7 @@ def test_not_safetensors_is_refused(tmp_path):
     (lambda d: d["pddl"].update(effect=["(open ?o)"]), "pddl.effect"),
     (lambda d: d.update(version="one"), "version"),
     (lambda d: d["observation"].update(dim=5), "observation.names"),
+    (lambda d: d["action"].update(config={"frame": "hand"}), "action.config.frame"),
     (lambda d: d["pddl"].update(add=["(open ?x)"]), "pddl.add[0]"),
     (lambda d: d["pddl"].update(precondition=["(not (open ?o)"]), "pddl.precondition[0]"),
     (lambda d: d.update(object_type="drawer"), "object_type"),

@@ -14,6 +14,7 @@ import numpy as np
 from cip_tamp.cip.interface import Policy
 from cip_tamp.cip.observation import policy_observation
 from cip_tamp.control import (
+    ActionConfig,
     ControlLoop,
     Evidence,
     FailureConfig,
@@ -33,11 +34,12 @@ class PolicyStep(NamedTuple):
 
 
 class PolicyPhase:
-    """β and B of one execution of a policy on ``part``; call :meth:`step` once per control step."""
+    """β and B of one execution of a policy on ``part``; call :meth:`step` once per control step with
+    an action read as ``reading`` says (the skill's; default the robot's)."""
 
     def __init__(self, loop: ControlLoop, part: str, success_fraction: float,
-                 failure: FailureConfig | None = None) -> None:
-        self.loop, self.part = loop, part
+                 failure: FailureConfig | None = None, reading: ActionConfig | None = None) -> None:
+        self.loop, self.part, self.reading = loop, part, reading
         self.object, self.part_spec = loop.world.scene.part(part)
         self.travel = abs(self.part_spec.open - self.part_spec.closed)
         self.termination = Termination(loop.world.robot.spec, SuccessConfig(part, success_fraction * self.travel),
@@ -55,7 +57,7 @@ class PolicyPhase:
 
     def step(self, action: np.ndarray) -> PolicyStep:
         action = np.asarray(action, dtype=float)
-        self.loop.step(action)
+        self.loop.step(action, reading=self.reading)
         q, _ = self.loop.world.arm_state()
         held, fraction = self.held(), self.fraction()
         pushing = bool(np.max(np.abs(action[:3])) > PUSHING)

@@ -16,6 +16,7 @@ from dataclasses import dataclass
 import numpy as np
 import pinocchio as pin
 
+from cip_tamp.action_config import WORLD_READING, ActionConfig
 from cip_tamp.cip.interface import InitiationSet, Policy
 from cip_tamp.cip.spec import SkillSpec
 from cip_tamp.control import encode_action
@@ -23,10 +24,12 @@ from cip_tamp.world import World
 
 
 class HandleFollower:
-    """π(observation) → action; :meth:`start` binds it to one part of one world before each execution."""
+    """π(observation) → action, written as ``reading`` says (its skill's ``spec.action.config``);
+    :meth:`start` binds it to one part of one world before each execution."""
 
-    def __init__(self, lead: float = 0.04, stiffness: tuple[float, float] = (250.0, 150.0)) -> None:
-        self.lead, self.stiffness = lead, stiffness
+    def __init__(self, lead: float = 0.04, stiffness: tuple[float, float] = (250.0, 150.0),
+                 reading: ActionConfig = WORLD_READING) -> None:
+        self.lead, self.stiffness, self.reading = lead, stiffness, reading
         self.world: World | None = None
 
     def start(self, world: World, part: str) -> None:
@@ -54,7 +57,7 @@ class HandleFollower:
         q = self.world.object_joint_state(self.part)[0]
         target = self.handle_pose(q + self._lead(q)) * self.X_HT
         kp, kr = np.full(3, self.stiffness[0]), np.full(3, self.stiffness[1])
-        return encode_action(X_WT, target, kp, kr, 1.0)
+        return encode_action(X_WT, target, kp, kr, 1.0, self.reading)
 
 
 @dataclass(frozen=True)

@@ -13,6 +13,7 @@ from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Any
 
+from cip_tamp.action_config import ActionConfig
 from cip_tamp.cip.conditions import JointFraction
 from cip_tamp.pddl import Atom, Formula, PddlSyntaxError, free_variables, parse_atom, parse_formula
 from cip_tamp.schema import InvalidField, require
@@ -104,6 +105,15 @@ class Space:
 
 
 @dataclass(frozen=True)
+class ActionSpace(Space):
+    """The action vector and how it is read (scales, stiffness floor, frame): the executor reads π's
+    actions as π was trained to write them. Absent, the reading every skill had before it was
+    recorded (world axes, no floor)."""
+
+    config: ActionConfig = field(default_factory=ActionConfig)
+
+
+@dataclass(frozen=True)
 class FileEntry:
     """A file inside the skill folder, its SHA-256 and (for weights) every tensor's shape."""
 
@@ -148,7 +158,7 @@ class SkillSpec:
     pddl: PddlAction
     success: SuccessTest
     observation: Space
-    action: Space
+    action: ActionSpace
     description: str = ""
     components: dict[str, dict[str, Any]] = field(default_factory=dict)
     files: SkillFiles = field(default_factory=SkillFiles)

@@ -1,13 +1,7 @@
 """Control: the 13-D variable-impedance OSC action, joint-space tracking, σ, Γ, and β/B."""
 
-from cip_tamp.control.action import (
-    ACTION_DIM,
-    ActionConfig,
-    ActionError,
-    OSCTarget,
-    decode_action,
-    encode_action,
-)
+from cip_tamp.action_config import ACTION_FRAMES, ActionConfig, ActionFrame
+from cip_tamp.control.action import ACTION_DIM, ActionError, OSCTarget, decode_action, encode_action
 from cip_tamp.control.dynamics import ArmDynamics, ArmDynamicsModel, ControlTorque
 from cip_tamp.control.gripper import Grasp, GraspController, GripperConfig
 from cip_tamp.control.joint_impedance import JointImpedanceConfig, JointTrajectory, joint_impedance_torque
@@ -25,7 +19,7 @@ from cip_tamp.control.termination import (
 )
 
 __all__ = [
-    "ACTION_DIM", "ActionConfig", "ActionError", "ArmDynamics", "ArmDynamicsModel", "ControlConfig",
+    "ACTION_DIM", "ACTION_FRAMES", "ActionConfig", "ActionError", "ActionFrame", "ArmDynamics", "ArmDynamicsModel", "ControlConfig",
     "ControlLoop", "ControlTorque", "Evidence", "FailureConfig", "Grasp", "GraspController",
     "GripperConfig", "JointImpedanceConfig", "JointTrajectory", "OSCConfig", "OSCTarget", "Reason",
     "SafetyConfig", "SafetyCounters", "SafetyEnvelope", "StepReport", "SuccessConfig", "Termination",

@@ -1,7 +1,16 @@
 """The 13-D action every CIP policy acts through, and its mapping to an OSC target.
 
-Layout of ``a ∈ [−1, 1]¹³``: Δ position (3), Δ orientation as a world-frame axis-angle (3),
-diagonal position stiffness (3), diagonal rotation stiffness (3), gripper (1; > 0 closes).
+Layout of ``a ∈ [−1, 1]¹³``: Δ position (3), Δ orientation as an axis-angle (3), diagonal position
+stiffness (3), diagonal rotation stiffness (3), gripper (1; > 0 closes), read as its
+:class:`~cip_tamp.action_config.ActionConfig` says: stiffness from ``min_stiffness`` at −1 to
+``max_stiffness`` at +1, the first twelve entries in an :data:`ActionFrame`, ``"world"`` (the robot
+base's axes) or ``"tcp"`` (the hand's own axes at the measured pose, stiffness included: its diagonal
+then lies along the hand's axes, a full matrix in the world).
+
+Why a TCP frame: holding a handle, the hand turns with it, so an action that pulls along the hand's
+approach axis and is stiff along it stays the right action through a whole door swing, and is the
+same action from every grasp; in world axes it has to be recomputed from the hand's orientation at
+every step. Learned skills record the reading they were trained with (``SkillSpec.action.config``).
 
 Why deltas from the *measured* TCP pose (robosuite's convention, which the paper's reference code
 uses): with a zero action the arm holds still in free space and yields to contact instead of winding
@@ -11,14 +20,13 @@ up an ever-growing error against a door that does not move. Stiffness is an acce
 
 from __future__ import annotations
 
-from dataclasses import dataclass
 from typing import NamedTuple
 
 import numpy as np
 import pinocchio as pin
 
+from cip_tamp.action_config import WORLD_READING, ActionConfig
 from cip_tamp.errors import CipTampError
-from cip_tamp.schema import require
 
 ACTION_DIM = 13
 
@@ -27,25 +35,13 @@ class ActionError(CipTampError):
     """An action of the wrong shape or with non-finite values."""
 
 
-@dataclass(frozen=True)
-class ActionConfig:
-    """Scales of the 13-D action (the paper's defaults)."""
-
-    max_translation: float = 0.025  # m per control step
-    max_rotation: float = 0.25  # rad per control step
-    max_stiffness: float = 300.0  # 1/s², position and rotation
-
-    def __post_init__(self) -> None:
-        for name in ("max_translation", "max_rotation", "max_stiffness"):
-            require(getattr(self, name) > 0, name, "expected a positive number")
-
-
 class OSCTarget(NamedTuple):
     """What the OSC holds between policy steps: a TCP pose, diagonal gains, a gripper command."""
 
     X_WD: pin.SE3  # desired TCP pose in the world
     stiffness: np.ndarray  # (6,) diagonal [position; rotation] stiffness, 1/s²
     gripper: float  # in [-1, 1]; > 0 closes
+    axes: np.ndarray | None = None  # (3, 3) columns: the stiffness diagonal's axes in the world; None: world axes
 
     @property
     def kp(self) -> np.ndarray:
@@ -65,13 +61,17 @@ def _checked(action: np.ndarray) -> np.ndarray:
     return np.minimum(np.maximum(a, -1.0), 1.0)  # np.clip's values, without its dispatch overhead
 
 
-def decode_action(action: np.ndarray, X_WT: pin.SE3, config: ActionConfig = ActionConfig()) -> OSCTarget:
+def decode_action(action: np.ndarray, X_WT: pin.SE3, config: ActionConfig = WORLD_READING) -> OSCTarget:
     """Map an action (clipped to [−1, 1]) at measured TCP pose ``X_WT`` to the target the OSC holds."""
     a = _checked(action)
-    p_d = X_WT.translation + config.max_translation * a[0:3]
-    R_d = np.dot(pin.exp3(config.max_rotation * a[3:6]), X_WT.rotation)
-    stiffness = 0.5 * (a[6:12] + 1.0) * config.max_stiffness
-    return OSCTarget(pin.SE3(R_d, p_d), stiffness, float(a[12]))
+    dp, dr = config.max_translation * a[0:3], config.max_rotation * a[3:6]
+    lo = config.min_stiffness
+    stiffness = lo + 0.5 * (a[6:12] + 1.0) * (config.max_stiffness - lo)
+    if config.frame == "tcp":
+        R = X_WT.rotation
+        return OSCTarget(pin.SE3(np.dot(R, pin.exp3(dr)), X_WT.translation + np.dot(R, dp)), stiffness,
+                         float(a[12]), R.copy())
+    return OSCTarget(pin.SE3(np.dot(pin.exp3(dr), X_WT.rotation), X_WT.translation + dp), stiffness, float(a[12]))
 
 
 def encode_action(
@@ -80,16 +80,22 @@ def encode_action(
     kp: np.ndarray,
     kr: np.ndarray,
     gripper: float,
-    config: ActionConfig = ActionConfig(),
+    config: ActionConfig = WORLD_READING,
 ) -> np.ndarray:
-    """The inverse of :func:`decode_action` (for scripted experts).
+    """The inverse of :func:`decode_action` (for scripted experts); ``kp`` and ``kr`` are diagonal
+    stiffnesses along the config's frame's axes (an isotropic one is the same in both), clipped to
+    its range.
 
     A step beyond the scales is shortened along its own direction (not clipped per axis, which
     would bend it), so the arm still heads straight at ``X_WD``.
     """
-    dp = _shorten((X_WD.translation - X_WT.translation) / config.max_translation)
-    dr = _shorten(pin.log3(X_WD.rotation @ X_WT.rotation.T) / config.max_rotation)
-    k = 2.0 * np.concatenate([kp, kr]) / config.max_stiffness - 1.0
+    dp_w, dr_w = X_WD.translation - X_WT.translation, pin.log3(X_WD.rotation @ X_WT.rotation.T)
+    if config.frame == "tcp":  # R_d = R exp(ω_T) = exp(R ω_T) R, so ω_T = Rᵀ ω_W; Δp likewise
+        dp_w, dr_w = X_WT.rotation.T @ dp_w, X_WT.rotation.T @ dr_w
+    dp = _shorten(dp_w / config.max_translation)
+    dr = _shorten(dr_w / config.max_rotation)
+    lo = config.min_stiffness
+    k = 2.0 * (np.concatenate([kp, kr]) - lo) / (config.max_stiffness - lo) - 1.0
     return np.clip(np.concatenate([dp, dr, k, [gripper]]), -1.0, 1.0)
 
 

@@ -18,7 +18,8 @@ from typing import NamedTuple
 
 import numpy as np
 
-from cip_tamp.control.action import ActionConfig, OSCTarget, decode_action
+from cip_tamp.action_config import ActionConfig
+from cip_tamp.control.action import OSCTarget, decode_action
 from cip_tamp.control.dynamics import ArmDynamics, ArmDynamicsModel, ControlTorque
 from cip_tamp.control.gripper import GraspController, GripperConfig
 from cip_tamp.control.joint_impedance import JointImpedanceConfig, JointTrajectory, joint_impedance_torque
@@ -90,14 +91,16 @@ class ControlLoop:
         self.last_torque = tau
         return tau
 
-    def step(self, action: np.ndarray, disturb: Callable[[], None] | None = None) -> StepReport:
+    def step(self, action: np.ndarray, disturb: Callable[[], None] | None = None,
+             reading: ActionConfig | None = None) -> StepReport:
         """One policy step: hold the action's target for ``physics_hz / control_hz`` physics steps.
 
-        ``disturb`` runs before every physics step (external forces last one step in PyBullet).
+        ``disturb`` runs before every physics step (external forces last one step in PyBullet);
+        ``reading`` is how the action is read (a learned skill's own; default the robot's ``action``).
         """
         q, dq = self.world.arm_state()
         dyn = self.dynamics.at(q, dq)  # also the first substep's: nothing moves before it
-        target = decode_action(action, dyn.X_WT, self.config.action)
+        target = decode_action(action, dyn.X_WT, reading or self.config.action)
         target = self.safety.cap_target(target)
         self.gripper.command(target.gripper)
         self._osc.hold(target)

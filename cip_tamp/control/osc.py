@@ -1,7 +1,8 @@
 """Variable-impedance operational-space control (OSC) of the TCP.
 
 τ = Jₚᵀ Λₚ [Kₚ(p_d − p) − Dₚ v] + J_Rᵀ Λ_R [K_R log(R_d Rᵀ) − D_R ω] + Nᵀ M(−d_n q̇) + bias,
-with D = 2ζ√K (ζ = 1: critical damping), Λₚ = (Jₚ M⁻¹ Jₚᵀ)⁻¹ and Λ_R likewise (decoupled, as in
+with D = 2ζ√K (ζ = 1: critical damping; K diagonal in world axes, or in the hand's for a TCP-frame
+action: A diag(k) Aᵀ), Λₚ = (Jₚ M⁻¹ Jₚᵀ)⁻¹ and Λ_R likewise (decoupled, as in
 robosuite: translation gains do not leak into rotation through Λ's off-diagonal block), and the
 rotation error the SO(3) log in world axes. The null-space term damps the redundant self-motion
 of a 7-DoF arm, which the task does not see and which would otherwise drift; it is part of the
@@ -69,6 +70,7 @@ class OSCLaw:
         self.target = target
         self._p_d, self._R_d = target.X_WD.translation, target.X_WD.rotation
         self._k, self._kd = k, (2.0 * self.config.damping_ratio) * np.sqrt(k)
+        self._axes = target.axes
 
     def __call__(self, dyn: ArmDynamics) -> ControlTorque:
         # np.dot, not @: the same BLAS calls (bit-identical results) with a third less overhead
@@ -78,7 +80,13 @@ class OSCLaw:
         lam_inv += self._regularisation  # + 0.0 off the diagonal: exact
         X = dyn.X_WT
         error = np.concatenate((self._p_d - X.translation, pin.log3(dot(self._R_d, X.rotation.T))))
-        acc = self._k * error - self._kd * dyn.twist
+        if self._axes is None:
+            acc = self._k * error - self._kd * dyn.twist
+        else:  # K = A diag(k) Aᵀ per 3-block: the gains act along the target's axes (a TCP-frame action)
+            A, twist = self._axes, dyn.twist
+            local = (self._k * np.concatenate((dot(error[:3], A), dot(error[3:], A)))
+                     - self._kd * np.concatenate((dot(twist[:3], A), dot(twist[3:], A))))
+            acc = np.concatenate((dot(A, local[:3]), dot(A, local[3:])))
         # Λ⁻¹ with its off-diagonal blocks zeroed is blockdiag(Λₚ⁻¹, Λ_R⁻¹); Cholesky solves (LAPACK
         # directly: numpy's inv costs 4× as much per call at this size, which is all that matters here).
         _, wrench, info = dposv(lam_inv * _DIAGONAL_BLOCKS, acc)

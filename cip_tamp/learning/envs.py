@@ -4,7 +4,8 @@ Observation (``OBSERVATION_NAMES``, 35 floats): arm joints q (7, rad) and q̇/10
 robot base frame) and orientation (6: the first two columns of R), gripper width (1, m), finger-pad
 taxels (2 × 3, N/40), the part's fraction of travel (1; 0 closed, 1 open) and its joint velocity (1),
 and the handle's position relative to the TCP (3, m). Action: the 13-D impedance action of
-:mod:`cip_tamp.control.action` in [−1, 1]. Control at 20 Hz; an episode ends on β (success), on B
+:mod:`cip_tamp.control.action` in [−1, 1], read with the robot's scales and stiffness floor in
+``action_frame`` (the hand's axes by default; :func:`training_reading`). Control at 20 Hz; an episode ends on β (success), on B
 (joint limit, contact lost, stuck -- terminated) or after ``Task.horizon`` steps (truncated, 5 s; twice
 that from home, where the arm must reach and grasp first).
 
@@ -24,6 +25,7 @@ from typing import ClassVar
 import gymnasium as gym
 import numpy as np
 
+from cip_tamp.action_config import ActionConfig, ActionFrame
 from cip_tamp.cip.initiation import GraspInitiationSet
 from cip_tamp.cip.observation import OBSERVATION_NAMES, policy_observation
 from cip_tamp.cip.runner import PolicyPhase
@@ -57,6 +59,11 @@ HOME_HORIZON_FACTOR = 2  # a start at home must also reach and grasp: twice the 
 SCENE_DRAWS = 20  # scene draws tried before giving up on finding a reachable grasp
 
 
+def training_reading(robot: str, frame: ActionFrame) -> ActionConfig:
+    """How a policy trained now reads its actions: the robot's scales and floor, in ``frame``."""
+    return dataclasses.replace(load_control_config(robot).action, frame=frame)
+
+
 def env_id(task_name: str, ablation_name: str) -> str:
     return f"cip_tamp/{task_name}-{ablation_name}-v0"
 
@@ -66,13 +73,15 @@ class CipEnv(gym.Env):
 
     def __init__(self, task_name: str, ablation_name: str, start_mode: StartMode = "teleport",
                  reward_config: RewardConfig | None = None, learn_initiation: bool = True,
-                 robot: str = "panda", ucb_c: float = 1.0) -> None:
+                 robot: str = "panda", ucb_c: float = 1.0, action_frame: ActionFrame = "tcp") -> None:
         self.task, self.ablation = task(task_name), ablation(ablation_name)
         self.start_mode, self.learn_initiation = start_mode, learn_initiation
+
         self.reward_config = reward_config or RewardConfig()
         self.world = World.from_domain(self.task.domain, seed=0, robot=robot)
         cfg = load_control_config(robot)
         cfg = dataclasses.replace(cfg, safety=dataclasses.replace(cfg.safety, enabled=self.ablation.safety))
+        self.reading = training_reading(robot, action_frame)
         self.loop = ControlLoop(self.world, cfg)
         self.profile = load_profile("default")
         self.initiation = GraspInitiationSet(object_grasps(self._handle_link(), self.task.grasp_pitches), ucb_c)
@@ -90,7 +99,8 @@ class CipEnv(gym.Env):
     # ---- scene -----------------------------------------------------------------------------------
     def _bind_scene(self) -> None:
         self.scene_object, self.part = self.world.scene.part(self.task.part)
-        self.phase = PolicyPhase(self.loop, self.part.name, self.task.success_fraction, self.failure)
+        self.phase = PolicyPhase(self.loop, self.part.name, self.task.success_fraction, self.failure,
+                                 self.reading)
 
     def _handle_link(self) -> Link:
         obj, part = self.world.scene.part(self.task.part)

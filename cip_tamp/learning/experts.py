@@ -29,7 +29,7 @@ class ArticulationExpert:
 
     def __init__(self, env: CipEnv) -> None:
         self.env = env
-        self.follower = HandleFollower(LEAD, STIFFNESS)
+        self.follower = HandleFollower(LEAD, STIFFNESS, env.reading)
 
     def reset(self) -> None:
         env = self.env
@@ -70,8 +70,8 @@ class ArticulationExpert:
             if np.linalg.norm(target.translation - X_WT.translation) < (REACHED if len(self.waypoints) <= 2
                                                                          else PASSED):
                 self.waypoints.pop(0)
-            return encode_action(X_WT, target, kp, kr, -1.0)
+            return encode_action(X_WT, target, kp, kr, -1.0, self.env.reading)
         self.closing += 1
         if self.closing >= CLOSE_STEPS:
             self._hold()
-        return encode_action(X_WT, X_WT, kp, kr, 1.0)
+        return encode_action(X_WT, X_WT, kp, kr, 1.0, self.env.reading)

@@ -13,14 +13,17 @@ from pathlib import Path
 import numpy as np
 import torch
 
+from cip_tamp.action_config import ActionConfig
 from cip_tamp.cip import Skill, SkillSpec, save_skill, spec_from_dict
 from cip_tamp.errors import CipTampError
 from cip_tamp.learning.envs import ACTION_NAMES, OBSERVATION_NAMES
 from cip_tamp.learning.tasks import Task
 from cip_tamp.learning.td3 import Actor
+from cip_tamp.schema import to_dict
 
 
-def skill_spec(task: Task, ablation: str, hidden: tuple[int, ...], training: dict) -> SkillSpec:
+def skill_spec(task: Task, ablation: str, hidden: tuple[int, ...], training: dict,
+               reading: ActionConfig) -> SkillSpec:
     return spec_from_dict({
         "name": task.skill, "version": 1, "object_type": task.object_type,
         "description": f"{task.skill} learned with TD3 ({ablation}) on the '{task.domain}' domain",
@@ -28,7 +31,7 @@ def skill_spec(task: Task, ablation: str, hidden: tuple[int, ...], training: dic
                  "add": ["(open ?o)"], "delete": ["(closed ?o)"]},
         "success": {"object": "o", "joint": {"at_least": task.success_fraction}},
         "observation": {"dim": len(OBSERVATION_NAMES), "names": list(OBSERVATION_NAMES)},
-        "action": {"dim": len(ACTION_NAMES), "names": list(ACTION_NAMES)},
+        "action": {"dim": len(ACTION_NAMES), "names": list(ACTION_NAMES), "config": to_dict(reading)},
         "components": {
             "policy": {"kind": "mlp", "hidden": list(hidden), "activation": "relu", "output": "tanh"},
             "environment": {"task": task.name, "domain": task.domain, "part": task.part, "control_hz": 20,
@@ -40,11 +43,12 @@ def skill_spec(task: Task, ablation: str, hidden: tuple[int, ...], training: dic
 
 
 def save_trained_skill(folder: Path, task: Task, ablation: str, actor: Actor, hidden: tuple[int, ...],
-                       initiation: dict, training: dict) -> SkillSpec:
+                       initiation: dict, training: dict, reading: ActionConfig) -> SkillSpec:
     """Write the skill atomically (replacing an older one in ``folder``); ``initiation`` is
-    :meth:`GraspInitiationSet.to_dict`, what the executor rebuilds the skill's I from."""
-    return save_skill(folder, skill_spec(task, ablation, hidden, training), actor.state_dict(), initiation,
-                      overwrite=True)
+    :meth:`GraspInitiationSet.to_dict`, what the executor rebuilds the skill's I from, and
+    ``reading`` how the actor's actions are read."""
+    return save_skill(folder, skill_spec(task, ablation, hidden, training, reading), actor.state_dict(),
+                      initiation, overwrite=True)
 
 
 class MlpPolicy:

@@ -22,6 +22,7 @@ import numpy as np
 import torch
 from tqdm import tqdm
 
+from cip_tamp.action_config import ActionFrame
 from cip_tamp.atomic import write_bytes
 from cip_tamp.cip.initiation import GraspInitiationSet
 from cip_tamp.learning.checkpoint import load_checkpoint, save_checkpoint
@@ -67,6 +68,7 @@ class TrainArgs:
     demo_tries: int = 30  # expert episodes tried at most per 10 demonstrations wanted
     exploration_noise: float = 0.1
     ucb_c: float = 1.0  # exploration weight c of the UCB over start grasps (cip, cip_bc)
+    action_frame: ActionFrame = "tcp"  # axes the 13-D action is read in: the hand's (tcp) or the robot base's (world)
     batch_size: int = 256
     demo_batch_size: int = 64
     buffer_size: int = 200_000
@@ -134,7 +136,7 @@ def run_episode(env: CipEnv, act, seed: int, options: dict | None = None, on_ste
 def evaluate(agent: TD3, args: TrainArgs, initiation: dict) -> list[dict]:
     """``eval_episodes`` deterministic episodes on fixed scenes; the initiation set is read, not updated."""
     env = CipEnv(args.task, args.ablation, start_mode=args.eval_start, learn_initiation=False,
-                 reward_config=RewardConfig(gamma=args.td3.gamma))
+                 reward_config=RewardConfig(gamma=args.td3.gamma), action_frame=args.action_frame)
     env.initiation = GraspInitiationSet.from_dict(initiation)
     try:
         return [run_episode(env, agent.act, EVAL_SEED + i) for i in range(args.eval_episodes)]
@@ -185,7 +187,8 @@ class Trainer:
             self.state.initiation = self.env.initiation.to_dict()
             self.env.close()
         self.env = CipEnv(self.args.task, self.args.ablation, start_mode=self.args.train_start,
-                          reward_config=RewardConfig(gamma=self.args.td3.gamma), ucb_c=self.args.ucb_c)
+                          reward_config=RewardConfig(gamma=self.args.td3.gamma), ucb_c=self.args.ucb_c,
+                          action_frame=self.args.action_frame)
         if self.state.initiation:
             self.env.initiation = GraspInitiationSet.from_dict(self.state.initiation)
         return self.env
@@ -297,7 +300,7 @@ class Trainer:
         return all(latest > rate for rate in earlier)
 
     def save_skill(self, folder: Path | None = None) -> Path:
-        """The current actor and UCB statistics as a skill (default ``<out>/skill``)."""
+        """The current actor, UCB statistics and action reading as a skill (default ``<out>/skill``)."""
         folder = folder or self.out / "skill"
         last = self.state.metrics[-1] if self.state.metrics else {}
         training = {"ablation": self.args.ablation, "episodes": self.state.episode, "seed": self.args.seed,
@@ -305,7 +308,7 @@ class Trainer:
                     "n_step": self.args.td3.n_step,
                     "eval_success_rate": last.get("success_rate"), "wall_time_s": last.get("wall_time")}
         save_trained_skill(folder, self.task, self.args.ablation, self.agent.actor, self.args.td3.hidden,
-                           self.state.initiation, training)
+                           self.state.initiation, training, self.env.reading)
         return folder
 
 

@@ -166,7 +166,7 @@ class Executor:
             self.loop.step(close)
         success_fraction = skill.spec.success.joint.at_least or 1.0
         phase = PolicyPhase(self.loop, part, success_fraction,
-                            FailureConfig(timeout_steps=self.config.policy_timeout_steps))
+                            FailureConfig(timeout_steps=self.config.policy_timeout_steps), skill.spec.action.config)
         if not phase.held():
             attempt.reason, attempt.detail = "grasp_failed", "the fingers did not close on the handle"
         else:
@@ -227,7 +227,8 @@ class Executor:
         kp, kr = np.full(3, 150.0), np.full(3, 50.0)
         for k in range(1, steps + 1):
             X_WD = X_WT0 * pin.SE3(np.eye(3), -distance * k / steps * axis / np.linalg.norm(axis))
-            self.loop.step(encode_action(self.world.proprioception().X_WT, X_WD, kp, kr, -1.0))
+            self.loop.step(encode_action(self.world.proprioception().X_WT, X_WD, kp, kr, -1.0,
+                                         self.loop.config.action))
 
     def _ranked_grasps(self, skill: CIP, part: str, tried: set[tuple]) -> tuple[list[Candidate], dict]:
         """The reachable grasps on ``part`` as it is now, best first, without those already ``tried``.

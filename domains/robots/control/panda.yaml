@@ -1,7 +1,7 @@
 # How cip-tamp drives the Panda: the 13-D action's scales, the OSC, the safety envelope σ, Γ and
 # joint-space tracking (schema: cip_tamp/control/loop.py ControlConfig; docs/control.md).
 # Torque limits are the RobotSpec's (../panda.yaml); these are the paper's defaults.
-action: {max_translation: 0.025, max_rotation: 0.25, max_stiffness: 300.0}
+action: {max_translation: 0.025, max_rotation: 0.25, max_stiffness: 300.0, min_stiffness: 10.0}
 osc: {damping_ratio: 1.0, nullspace_damping: 10.0}
 safety:
   enabled: true

@@ -1,0 +1,42 @@
+"""How a 13-D action vector is read: its scales and the frame of its motion and stiffness entries.
+
+On its own (no pinocchio) because a skill file records the reading its policy was trained with
+(``SkillSpec.action.config``) and planning loads skill files without the controller. The defaults
+are the reading every skill had before the frame and the stiffness floor existed (world axes, no
+floor), so an older file without them still runs as it was trained; a robot's control file
+(``domains/robots/control/<robot>.yaml``) sets what new skills train with.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Literal, get_args
+
+from cip_tamp.schema import require
+
+ActionFrame = Literal["world", "tcp"]  # the robot base's axes, or the hand's own at its measured pose
+ACTION_FRAMES: tuple[str, ...] = get_args(ActionFrame)
+
+
+@dataclass(frozen=True)
+class ActionConfig:
+    """Scales of the 13-D action (the paper's), its stiffness floor and its frame."""
+
+    max_translation: float = 0.025  # m per control step
+    max_rotation: float = 0.25  # rad per control step
+    max_stiffness: float = 300.0  # 1/s², position and rotation
+    # 1/s² at action −1; above 0 every axis stays damped (D = 2√K): at 0 a saturated policy left the
+    # wrist undamped and lost the door handle, while the exploration noise it trained with never did
+    min_stiffness: float = 0.0
+    frame: ActionFrame = "world"
+
+    def __post_init__(self) -> None:
+        for name in ("max_translation", "max_rotation", "max_stiffness"):
+            require(getattr(self, name) > 0, name, "expected a positive number")
+        require(0.0 <= self.min_stiffness < self.max_stiffness, "min_stiffness",
+                f"expected a number in [0, max_stiffness = {self.max_stiffness})")
+        require(self.frame in ACTION_FRAMES, "frame",
+                f"unknown action frame {self.frame!r}; expected one of {', '.join(ACTION_FRAMES)}")
+
+
+WORLD_READING = ActionConfig()  # the defaults: the paper's scales in world axes, no floor
