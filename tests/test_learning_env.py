@@ -1,5 +1,6 @@
 """The Gymnasium environment family: registration, Gymnasium's env checker, head vs teleport starts,
-the scripted expert, and SB3's TD3 training one of our envs (ecosystem compatibility)."""
+the scripted expert, the evaluation's grasp ranking, and SB3's TD3 training one of our envs
+(ecosystem compatibility)."""
 
 from __future__ import annotations
 
@@ -12,6 +13,7 @@ from gymnasium.utils.env_checker import check_env
 from cip_tamp.errors import UnknownNameError
 from cip_tamp.learning import ABLATIONS, TASKS, CipEnv, env_id, register_envs
 from cip_tamp.learning.experts import ArticulationExpert
+from cip_tamp.learning.grasps import ranked_by_success, smoothed_success
 
 torch.set_num_threads(1)
 IDS = register_envs()
@@ -142,3 +144,12 @@ def test_stable_baselines3_td3_trains_one_of_our_envs(tmp_path):
     finally:
         env.close()
 
+
+def test_evaluation_starts_from_the_grasp_with_evidence_not_the_barely_tried_one():
+    """While a skill rarely succeeds, a grasp tried once and failed must not outrank one that has
+    succeeded once in 14: rates shrink towards the skill's own success rate, not towards 1/2."""
+    successes, tries = np.array([0, 1, 0, 0]), np.array([1, 14, 20, 0])
+    assert ranked_by_success(successes, tries, [0, 1, 2, 3])[0] == 1
+    rate = smoothed_success(successes, tries)
+    assert np.isclose(rate[3], 1 / 35)  # untried: the overall rate, 1 success in 35 tries
+    assert np.allclose(smoothed_success(np.zeros(3), np.zeros(3)), 0.5)  # nothing tried: Laplace

@@ -26,7 +26,7 @@ from cip_tamp.cip.reachability import ReachableGrasp, reachable_grasps
 from cip_tamp.cip.runner import PolicyPhase, follow_through, run_policy
 from cip_tamp.control import ControlLoop, FailureConfig, encode_action
 from cip_tamp.errors import CipTampError
-from cip_tamp.learning.grasps import ranked_by_success
+from cip_tamp.learning.grasps import ranked_by_success, smoothed_success
 from cip_tamp.motion import (
     HeadPlan,
     MotionPlanningError,
@@ -248,7 +248,8 @@ class Executor:
             reach = reachable_grasps(self.planning_scene, initiation.grasps, X_WO, q_start=home)
             by_index = {r.index: r for r in reach.reachable if ("skill", r.index) not in tried}
             wins, tries = initiation.bandit.successes, initiation.bandit.tries
-            ranked = [Candidate(by_index[i], ("skill", i), (wins[i] + 1) / (tries[i] + 2))
+            rate = smoothed_success(wins, tries)
+            ranked = [Candidate(by_index[i], ("skill", i), float(rate[i]))
                       for i in ranked_by_success(wins, tries, list(by_index))]
             if ranked:
                 return ranked, reach.rejected
