@@ -3,7 +3,9 @@
 ``control_steps_per_s``: 20 Hz policy steps per wall second of the whole loop -- decode the 13-D
 action, then per physics substep (12 at 240 Hz) joint read, pinocchio dynamics, OSC, σ, torque
 command and physics, then every non-camera sensor (proprioception, tactile, object joints). The
-actions are seeded random ones at a third of full scale (a policy's typical size), with σ on.
+actions are seeded random ones at a third of full scale (a policy's typical size), with σ on, read
+in world axes; the ``_tcp`` figures read the same actions in the hand's axes, as trained skills do
+now (the OSC then rotates error and twist into the stiffness axes at every substep).
 ``robosuite_steps_per_s``: robosuite's Door (Panda, OSC_POSE, 20 Hz, no rendering) ``env.step``s
 per second -- the same unit and protocol (best of 3 timed runs after a warm-up) -- measured in the
 same run when robosuite is installed (see ``benchmarks/README.md``), else null with the reason.
@@ -11,20 +13,26 @@ same run when robosuite is installed (see ``benchmarks/README.md``), else null w
 
 from __future__ import annotations
 
+import dataclasses
 import time
 import timeit
 
 import numpy as np
 
-from cip_tamp.control import ControlLoop, decode_action
+from cip_tamp.control import ActionConfig, ControlLoop, decode_action
 from cip_tamp.control.osc import OSCLaw
 from cip_tamp.world import World
 
 
-def _loop_rate(steps: int, repeats: int) -> tuple[float, int]:
+def _tcp(loop: ControlLoop) -> ActionConfig:
+    return dataclasses.replace(loop.config.action, frame="tcp")
+
+
+def _loop_rate(steps: int, repeats: int, tcp: bool = False) -> tuple[float, int]:
     """(best policy steps per second, physics substeps per policy step)."""
     with World.from_domain("door", seed=0) as world:
         loop = ControlLoop(world)
+        reading = _tcp(loop) if tcp else None
         actions = np.random.default_rng(0).uniform(-1 / 3, 1 / 3, (steps, 13))
         best = 0.0
         for _ in range(repeats):
@@ -32,18 +40,19 @@ def _loop_rate(steps: int, repeats: int) -> tuple[float, int]:
             loop.reset()
             start = time.perf_counter()
             for a in actions:
-                loop.step(a)
+                loop.step(a, reading=reading)
                 world.observe()
             best = max(best, steps / (time.perf_counter() - start))
         return best, world.config.substeps
 
 
-def _osc_us(n: int) -> float:
+def _osc_us(n: int, tcp: bool = False) -> float:
     with World.from_domain("door", seed=0) as world:
         loop = ControlLoop(world)
         q, _ = world.arm_state()
         dyn = loop.dynamics.at(q, np.full(7, 0.1))
-        law = OSCLaw(loop.config.osc, decode_action(np.full(13, 0.3), dyn.X_WT))  # as the loop holds it
+        reading = _tcp(loop) if tcp else loop.config.action
+        law = OSCLaw(loop.config.osc, decode_action(np.full(13, 0.3), dyn.X_WT, reading))  # as the loop holds it
         return min(timeit.repeat(lambda: law(dyn), number=n, repeat=5)) / n * 1e6
 
 
@@ -84,11 +93,15 @@ def _robosuite_rate(steps: int, repeats: int) -> tuple[float | None, str | None]
 def run(quick: bool = False) -> dict:
     steps, repeats = (100, 2) if quick else (600, 3)
     ours, substeps = _loop_rate(steps, repeats)
+    ours_tcp, _ = _loop_rate(steps, repeats, tcp=True)
     theirs, reason = _robosuite_rate(steps, repeats)
+    n = 2000 if quick else 20000
     return {
         "control_steps_per_s": round(ours, 1),
+        "control_steps_per_s_tcp": round(ours_tcp, 1),
         "physics_substeps_per_s": round(ours * substeps),
-        "osc_us": round(_osc_us(2000 if quick else 20000), 2),
+        "osc_us": round(_osc_us(n), 2),
+        "osc_us_tcp": round(_osc_us(n, tcp=True), 2),
         "robosuite_steps_per_s": None if theirs is None else round(theirs, 1),
         "robosuite_reason": reason,
         "ratio_vs_robosuite": None if theirs is None else round(ours / theirs, 2),

@@ -82,7 +82,10 @@ class OSCLaw:
         error = np.concatenate((self._p_d - X.translation, pin.log3(dot(self._R_d, X.rotation.T))))
         if self._axes is None:
             acc = self._k * error - self._kd * dyn.twist
-        else:  # K = A diag(k) Aᵀ per 3-block: the gains act along the target's axes (a TCP-frame action)
+        else:  # K = A diag(k) Aᵀ per 3-block: the gains act along the target's axes (a TCP-frame action).
+            # K and D as 6×6 matrices precomputed in hold() took 15 µs per call against 21-27 µs for this
+            # form (`cip-tamp bench control`), but they round differently and every TCP-frame result in
+            # docs/ was measured with this form: runs would no longer repeat them to the last digit
             A, twist = self._axes, dyn.twist
             local = (self._k * np.concatenate((dot(error[:3], A), dot(error[3:], A)))
                      - self._kd * np.concatenate((dot(twist[:3], A), dot(twist[3:], A))))
