@@ -16,6 +16,7 @@ from cip_tamp.errors import CipTampError
 from cip_tamp.learning.cli_args import dataclass_from_args
 from cip_tamp.learning.plot import load_curves, summary
 from cip_tamp.learning.sweep import SweepArgs, aggregate, plan, run_folder
+from cip_tamp.learning.trainer import TrainArgs
 
 
 def fake_run(folder: Path, task: str, ablation: str, seed: int, success: list[float]) -> None:
@@ -61,9 +62,11 @@ def test_sweep_skips_finished_runs_and_resumes_started_ones(tmp_path):
     assert "door,cip,1,20,0.900 ± 0.000" in text and (tmp_path / "curves.png").exists()
 
 
-def test_sweep_passes_its_td3_options_to_every_run(tmp_path):
+def test_sweep_passes_its_td3_options_and_action_frame_to_every_run(tmp_path):
     parser = argparse.ArgumentParser()
     add_arguments(parser)
     args = dataclass_from_args(SweepArgs, parser.parse_args(["--tasks", "door", "--ablations", "cip", "--seeds", "2",
-                                                            "--td3-n-step", "3", "--out", str(tmp_path)]))
-    assert [(a.seed, a.td3.n_step) for a in plan(args)] == [(0, 3), (1, 3)]
+                                                            "--td3-n-step", "3", "--action-frame", "world",
+                                                            "--out", str(tmp_path)]))
+    assert [(a.seed, a.td3.n_step, a.action_frame) for a in plan(args)] == [(0, 3, "world"), (1, 3, "world")]
+    assert SweepArgs().action_frame == TrainArgs().action_frame == "tcp"

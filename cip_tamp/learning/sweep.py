@@ -16,6 +16,7 @@ from pathlib import Path
 import numpy as np
 from tqdm import tqdm
 
+from cip_tamp.action_config import ActionFrame
 from cip_tamp.atomic import write_bytes
 from cip_tamp.learning.checkpoint import CHECKPOINT
 from cip_tamp.learning.plot import load_curves, plot_curves
@@ -38,6 +39,7 @@ class SweepArgs:
     out: str = "runs/sweep"  # one folder per run, plus summary.csv and curves.png
     address: str = ""  # Ray cluster address ('auto', 'ray://host:10001'); empty: a local Ray
     parallel: int = 1  # runs at once on a local Ray (this machine: 1, its 2 cores are shared)
+    action_frame: ActionFrame = TrainArgs.action_frame  # axes every run's actions are read in (tcp, world)
     td3: TD3Config = field(default_factory=TD3Config)  # the same TD3 options for every run (--td3-...)
 
     def __post_init__(self) -> None:
@@ -70,7 +72,8 @@ def plan(args: SweepArgs) -> list[TrainArgs]:
                 if not finished(folder, args.episodes):
                     todo.append(TrainArgs(task=t, ablation=a, episodes=args.episodes, seed=seed, out=str(folder),
                                           eval_every=args.eval_every, eval_episodes=args.eval_episodes,
-                                          resume=(folder / CHECKPOINT).exists(), progress=False, td3=args.td3))
+                                          resume=(folder / CHECKPOINT).exists(), progress=False,
+                                          action_frame=args.action_frame, td3=args.td3))
     return todo
 
 
