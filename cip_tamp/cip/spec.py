@@ -13,7 +13,7 @@ from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Any
 
-from cip_tamp.action_config import ActionConfig
+from cip_tamp.action_config import WORLD_READING, ActionConfig
 from cip_tamp.cip.conditions import JointFraction
 from cip_tamp.pddl import Atom, Formula, PddlSyntaxError, free_variables, parse_atom, parse_formula
 from cip_tamp.schema import InvalidField, require
@@ -110,7 +110,7 @@ class ActionSpace(Space):
     actions as π was trained to write them. Absent, the reading every skill had before it was
     recorded (world axes, no floor)."""
 
-    config: ActionConfig = field(default_factory=ActionConfig)
+    config: ActionConfig = WORLD_READING
 
 
 @dataclass(frozen=True)

@@ -5,8 +5,8 @@ robot base frame) and orientation (6: the first two columns of R), gripper width
 taxels (2 × 3, N/40), the part's fraction of travel (1; 0 closed, 1 open) and its joint velocity (1),
 and the handle's position relative to the TCP (3, m). Action: the 13-D impedance action of
 :mod:`cip_tamp.control.action` in [−1, 1], read with the robot's scales and stiffness floor in
-``action_frame`` (the hand's axes by default; :func:`training_reading`). Control at 20 Hz; an episode ends on β (success), on B
-(joint limit, contact lost, stuck -- terminated) or after ``Task.horizon`` steps (truncated, 5 s; twice
+``action_frame`` (:data:`ACTION_FRAME`, the hand's axes, by default; the env's ``reading``). Control at
+20 Hz; an episode ends on β (success), on B (joint limit, contact lost, stuck -- terminated) or after ``Task.horizon`` steps (truncated, 5 s; twice
 that from home, where the arm must reach and grasp first).
 
 Reset (``options`` may pin ``scene_seed``): a scene drawn from the domain, parts named in
@@ -25,7 +25,7 @@ from typing import ClassVar
 import gymnasium as gym
 import numpy as np
 
-from cip_tamp.action_config import ActionConfig, ActionFrame
+from cip_tamp.action_config import ActionFrame
 from cip_tamp.cip.initiation import GraspInitiationSet
 from cip_tamp.cip.observation import OBSERVATION_NAMES, policy_observation
 from cip_tamp.cip.runner import PolicyPhase
@@ -56,12 +56,8 @@ ACTION_NAMES: tuple[str, ...] = ("dx", "dy", "dz", "rx", "ry", "rz", "kpx", "kpy
 CLOSE_STEPS = 8  # control steps holding still while Γ closes on the handle
 PRESET_FRACTION = 0.9  # where preset-open parts are put (above the 'open' predicate's 0.8)
 HOME_HORIZON_FACTOR = 2  # a start at home must also reach and grasp: twice the steps (the expert needs ~55)
+ACTION_FRAME: ActionFrame = "tcp"  # what policies train in unless told otherwise (TrainArgs, SweepArgs too)
 SCENE_DRAWS = 20  # scene draws tried before giving up on finding a reachable grasp
-
-
-def training_reading(robot: str, frame: ActionFrame) -> ActionConfig:
-    """How a policy trained now reads its actions: the robot's scales and floor, in ``frame``."""
-    return dataclasses.replace(load_control_config(robot).action, frame=frame)
 
 
 def env_id(task_name: str, ablation_name: str) -> str:
@@ -73,7 +69,7 @@ class CipEnv(gym.Env):
 
     def __init__(self, task_name: str, ablation_name: str, start_mode: StartMode = "teleport",
                  reward_config: RewardConfig | None = None, learn_initiation: bool = True,
-                 robot: str = "panda", ucb_c: float = 1.0, action_frame: ActionFrame = "tcp") -> None:
+                 robot: str = "panda", ucb_c: float = 1.0, action_frame: ActionFrame = ACTION_FRAME) -> None:
         self.task, self.ablation = task(task_name), ablation(ablation_name)
         self.start_mode, self.learn_initiation = start_mode, learn_initiation
 
@@ -81,7 +77,7 @@ class CipEnv(gym.Env):
         self.world = World.from_domain(self.task.domain, seed=0, robot=robot)
         cfg = load_control_config(robot)
         cfg = dataclasses.replace(cfg, safety=dataclasses.replace(cfg.safety, enabled=self.ablation.safety))
-        self.reading = training_reading(robot, action_frame)
+        self.reading = dataclasses.replace(cfg.action, frame=action_frame)  # how π's actions are read
         self.loop = ControlLoop(self.world, cfg)
         self.profile = load_profile("default")
         self.initiation = GraspInitiationSet(object_grasps(self._handle_link(), self.task.grasp_pitches), ucb_c)

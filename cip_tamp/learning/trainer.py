@@ -26,7 +26,7 @@ from cip_tamp.action_config import ActionFrame
 from cip_tamp.atomic import write_bytes
 from cip_tamp.cip.initiation import GraspInitiationSet
 from cip_tamp.learning.checkpoint import load_checkpoint, save_checkpoint
-from cip_tamp.learning.envs import ACTION_NAMES, OBSERVATION_NAMES, CipEnv
+from cip_tamp.learning.envs import ACTION_FRAME, ACTION_NAMES, OBSERVATION_NAMES, CipEnv
 from cip_tamp.learning.experts import ArticulationExpert
 from cip_tamp.learning.grasps import NoReachableGrasp
 from cip_tamp.learning.head import StartMode
@@ -68,7 +68,7 @@ class TrainArgs:
     demo_tries: int = 30  # expert episodes tried at most per 10 demonstrations wanted
     exploration_noise: float = 0.1
     ucb_c: float = 1.0  # exploration weight c of the UCB over start grasps (cip, cip_bc)
-    action_frame: ActionFrame = "tcp"  # axes the 13-D action is read in: the hand's (tcp) or the robot base's (world)
+    action_frame: ActionFrame = ACTION_FRAME  # axes the 13-D action is read in: the hand's (tcp) or the robot base's (world)
     batch_size: int = 256
     demo_batch_size: int = 64
     buffer_size: int = 200_000
