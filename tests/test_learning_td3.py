@@ -87,12 +87,14 @@ def test_the_critic_bootstraps_with_gamma_to_the_steps_a_transition_spans():
     assert loss == pytest.approx(2 * (0.5 ** 2 + 0.125 ** 2) / 2)
 
 
-@pytest.mark.parametrize("n_step", [1, 3, 5])
-def test_td3_learns_a_tiny_control_problem(n_step: int):
+@pytest.mark.parametrize("n_step, layer_norm", [(1, False), (3, False), (5, False), (5, True)])
+def test_td3_learns_a_tiny_control_problem(n_step: int, layer_norm: bool):
     """Drive x to 0: x' = x + 0.2 a, r = -x'^2, 20-step episodes; a random policy scores about -5."""
     torch.manual_seed(0)
     rng = np.random.default_rng(0)
-    agent = TD3(1, 1, TD3Config(hidden=(64, 64), actor_lr=1e-3, critic_lr=1e-3, gamma=0.9, n_step=n_step))
+    agent = TD3(1, 1, TD3Config(hidden=(64, 64), actor_lr=1e-3, critic_lr=1e-3, gamma=0.9, n_step=n_step,
+                                critic_layer_norm=layer_norm))
+    assert any(isinstance(m, torch.nn.LayerNorm) for m in agent.critic.modules()) is layer_norm
     buf = ReplayBuffer(1, 1, 10_000)
     writer = NStepWriter(buf, n_step, agent.config.gamma)
 

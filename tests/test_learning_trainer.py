@@ -61,6 +61,14 @@ def test_resume_without_a_checkpoint_is_a_one_line_error(tmp_path):
         Trainer(small(tmp_path / "none", resume=True))
 
 
+def test_resume_with_other_network_options_is_a_one_line_error(tmp_path):
+    out = tmp_path / "run"
+    train(small(out, episodes=2, td3=TD3Config(hidden=(32, 32), critic_layer_norm=False)))
+    with pytest.raises(CheckpointError, match="do not fit these --td3-... options") as err:
+        Trainer(small(out, episodes=4, resume=True))
+    assert "\n" not in str(err.value) and "run.json" in str(err.value)
+
+
 @pytest.mark.slow
 def test_killed_run_resumes_to_the_same_numbers(tmp_path):
     whole = tmp_path / "whole"

@@ -6,7 +6,8 @@ discounted sum of its rewards; :mod:`cip_tamp.learning.nstep`). Actor, every ``p
     L_π = −λ_RL mean Q₁(s, π(s)) / mean|Q₁| + λ_BC · mean_demo 1[Q₁(s_d, a_d) > Q₁(s_d, π(s_d))] ‖π(s_d) − a_d‖²
 The Q-filter keeps cloning a demonstrated action only where the critic rates it above the policy's own,
 so poor demonstrations stop pulling the policy once it is better; dividing the RL term by mean|Q| (as in
-TD3+BC) keeps λ_BC meaningful whatever the reward scale. Then Polyak averaging of all targets.
+TD3+BC) keeps λ_BC meaningful whatever the reward scale. Then Polyak averaging of all targets. The critics
+normalise their hidden layers (``critic_layer_norm``), which kept more door runs from falling back.
 Before the first episode, and for the first ``bc_warmup_steps`` env steps, the trainer updates the actor
 with plain BC (``bc_only``) while the critic learns: a critic that has seen only the demonstrations
 rated the policy's own actions above the demonstrated ones almost everywhere (the filter kept 0-9 %),
@@ -47,6 +48,9 @@ class TD3Config:
     policy_delay: int = 2
     rl_weight: float = 0.1  # λ_RL on the normalised Q term when there is BC (Nair et al.: 1e-3)
     bc_anchor: float = 1.0  # weight of an unfiltered BC term that bounds the drift where the filter is off
+    # layer norm before each hidden ReLU of the critics (Ball et al. 2023): without demonstrations it learned
+    # the kitchen door in 6 of 6 seeds (5 without) and ended both doors' runs higher (docs/learning.md)
+    critic_layer_norm: bool = True  # normalise the critics' hidden layers
     bc_weight: float = 10.0  # λ_BC; 0 switches BC off. Large: the RL term (≈1 per unit action) then
     # moves π only ≈ 1/(2λ) from a kept demo action while the critic is still poor
 
@@ -61,12 +65,13 @@ class TD3Config:
         require(self.bc_anchor >= 0.0, "bc_anchor", "expected a non-negative weight")
 
 
-def mlp(sizes: list[int], out_activation: nn.Module | None = None) -> nn.Sequential:
+def mlp(sizes: list[int], out_activation: nn.Module | None = None, layer_norm: bool = False) -> nn.Sequential:
+    """Linear layers with ReLUs between them; ``layer_norm`` normalises each hidden layer before its ReLU."""
     layers: list[nn.Module] = []
     for i in range(len(sizes) - 1):
         layers.append(nn.Linear(sizes[i], sizes[i + 1]))
         if i < len(sizes) - 2:
-            layers.append(nn.ReLU())
+            layers += [nn.LayerNorm(sizes[i + 1]), nn.ReLU()] if layer_norm else [nn.ReLU()]
     if out_activation is not None:
         layers.append(out_activation)
     return nn.Sequential(*layers)
@@ -86,10 +91,10 @@ class Actor(nn.Module):
 class Critic(nn.Module):
     """Twin Q(s, a)."""
 
-    def __init__(self, obs_dim: int, action_dim: int, hidden: tuple[int, ...]) -> None:
+    def __init__(self, obs_dim: int, action_dim: int, hidden: tuple[int, ...], layer_norm: bool = False) -> None:
         super().__init__()
-        self.q1 = mlp([obs_dim + action_dim, *hidden, 1])
-        self.q2 = mlp([obs_dim + action_dim, *hidden, 1])
+        self.q1 = mlp([obs_dim + action_dim, *hidden, 1], layer_norm=layer_norm)
+        self.q2 = mlp([obs_dim + action_dim, *hidden, 1], layer_norm=layer_norm)
 
     def forward(self, obs: torch.Tensor, action: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
         x = torch.cat([obs, action], dim=-1)
@@ -116,7 +121,7 @@ class TD3:
     def __init__(self, obs_dim: int, action_dim: int, config: TD3Config = TD3Config()) -> None:
         self.config = config
         self.actor = Actor(obs_dim, action_dim, config.hidden)
-        self.critic = Critic(obs_dim, action_dim, config.hidden)
+        self.critic = Critic(obs_dim, action_dim, config.hidden, config.critic_layer_norm)
         self.actor_target, self.critic_target = copy.deepcopy(self.actor), copy.deepcopy(self.critic)
         self.actor_opt = torch.optim.Adam(self.actor.parameters(), lr=config.actor_lr)
         self.critic_opt = torch.optim.Adam(self.critic.parameters(), lr=config.critic_lr)

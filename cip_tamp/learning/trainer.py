@@ -25,7 +25,7 @@ from tqdm import tqdm
 from cip_tamp.action_config import ActionFrame
 from cip_tamp.atomic import write_bytes
 from cip_tamp.cip.initiation import GraspInitiationSet
-from cip_tamp.learning.checkpoint import load_checkpoint, save_checkpoint
+from cip_tamp.learning.checkpoint import CHECKPOINT, CheckpointError, load_checkpoint, save_checkpoint
 from cip_tamp.learning.envs import ACTION_FRAME, ACTION_NAMES, OBSERVATION_NAMES, CipEnv
 from cip_tamp.learning.experts import ArticulationExpert
 from cip_tamp.learning.grasps import NoReachableGrasp
@@ -175,7 +175,11 @@ class Trainer:
 
     def _restore(self) -> None:
         agent, buffers, meta, torch_rng = load_checkpoint(self.out)
-        self.agent.load_state_dict(agent)
+        try:
+            self.agent.load_state_dict(agent)
+        except (RuntimeError, KeyError):  # torch's own message is a page of layer names
+            raise CheckpointError(f"{self.out / CHECKPOINT}: its networks do not fit these --td3-... options; "
+                                  f"resume with the options it was started with ({self.out / RUN_JSON})") from None
         self.buffer.load_state(buffers["replay"])
         self.demo.load_state(buffers["demo"])
         self.state = RunState(**meta)
