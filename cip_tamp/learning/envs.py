@@ -72,7 +72,6 @@ class CipEnv(gym.Env):
                  robot: str = "panda", ucb_c: float = 1.0, action_frame: ActionFrame = ACTION_FRAME) -> None:
         self.task, self.ablation = task(task_name), ablation(ablation_name)
         self.start_mode, self.learn_initiation = start_mode, learn_initiation
-
         self.reward_config = reward_config or RewardConfig()
         self.world = World.from_domain(self.task.domain, seed=0, robot=robot)
         cfg = load_control_config(robot)
