@@ -153,6 +153,18 @@ def test_safety_scales_the_task_into_the_limits_and_pushes_off_limits(panda, arm
     assert np.allclose(off.filter(dyn, big), big.total) and off.counters.total == 0
 
 
+def test_safety_keeps_a_held_handle_held_unless_it_is_off(panda, arm):
+    dyn = arm.at(np.array(panda.spec.home), np.zeros(7))
+    release = decode_action(np.r_[np.zeros(12), -1.0], dyn.X_WT)
+    for config, holding, kept in ((SafetyConfig(), True, True), (SafetyConfig(), False, False),
+                                  (SafetyConfig(hold_grasp=False), True, False),
+                                  (SafetyConfig(enabled=False), True, False)):
+        sigma = SafetyEnvelope(panda.spec, config, dt=1 / 240)
+        target = sigma.keep_grasp(release, holding)
+        assert (target.gripper > 0) is kept and sigma.counters.release_refused == int(kept)
+        assert target.X_WD == release.X_WD  # only the gripper entry changes
+
+
 def _sigma_with_a_fast_joint(panda, arm, joint: int, distance: float, speed: float):
     """σ's first step with ``joint`` ``distance`` rad below its upper limit, closing at ``speed``, no task
     torque; returns (σ, dynamics, the joint's resulting acceleration)."""

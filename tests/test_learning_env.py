@@ -130,6 +130,30 @@ def test_sigma_keeps_a_wrist_off_its_limit_while_the_hand_holds_the_handle():
         env.close()
 
 
+def test_sigma_refuses_a_release_of_the_held_handle_and_the_no_safety_ablation_lets_go(door_env):
+    """An actor that opens its hand mid-task: with σ the hand stays closed and the refusals are counted
+    as interventions; without σ (``head``) the fingers open and B ends the episode on contact lost."""
+    release = np.zeros(13)
+    release[12] = -1.0
+    no_safety = CipEnv("door", "head")
+    try:
+        for env, kept in ((door_env, True), (no_safety, False)):
+            env.reset(options={"scene_seed": 100})
+            assert env.held()
+            for _ in range(15):
+                _, _, terminated, truncated, info = env.step(release)
+                if terminated or truncated:
+                    break
+            assert env.held() is kept
+            refused = env.loop.safety.counters.release_refused
+            if kept:
+                assert info["reason"] == "running" and refused == 15 and info["interventions"] >= refused
+            else:
+                assert info["reason"] == "contact_lost" and refused == 0
+    finally:
+        no_safety.close()
+
+
 def test_stable_baselines3_td3_trains_one_of_our_envs(tmp_path):
     from stable_baselines3 import TD3 as SB3TD3
 

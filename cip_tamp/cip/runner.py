@@ -44,9 +44,12 @@ class PolicyPhase:
         self.travel = abs(self.part_spec.open - self.part_spec.closed)
         self.termination = Termination(loop.world.robot.spec, SuccessConfig(part, success_fraction * self.travel),
                                        failure or FailureConfig())
+        self._held = False  # after the last step: σ keeps a held handle held (SafetyConfig.hold_grasp)
 
     def reset(self) -> None:
+        """Call once the hand is where π starts (closed on the handle, or at home for e2e)."""
         self.termination.reset()
+        self._held = self.held()
 
     def fraction(self) -> float:
         q, _ = self.loop.world.object_joint_state(self.part)
@@ -57,9 +60,10 @@ class PolicyPhase:
 
     def step(self, action: np.ndarray) -> PolicyStep:
         action = np.asarray(action, dtype=float)
-        self.loop.step(action, reading=self.reading)
+        self.loop.step(action, reading=self.reading, holding=self._held)
         q, _ = self.loop.world.arm_state()
         held, fraction = self.held(), self.fraction()
+        self._held = held
         pushing = bool(np.max(np.abs(action[:3])) > PUSHING)
         verdict = self.termination.update(Evidence(q, fraction * self.travel, held, pushing))
         return PolicyStep(verdict, fraction, held)

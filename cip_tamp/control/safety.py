@@ -27,6 +27,9 @@ joint may still be farther than ``σ1``, and there σ only brakes it -- the spri
   the restoring torque wins, the task has its torque back: withholding it until σ1 stalled doors
   whose opening passes a wrist near σ2 (eval success 0.9 → 0.7).
 
+Once per control step, before Γ: while the hand holds the part π acts on, a release command is read
+as "close" (:meth:`SafetyEnvelope.keep_grasp`).
+
 Every intervention is counted in :class:`SafetyCounters` (per physics step in which it acted).
 ``enabled: false`` (the paper's "no safety" ablation) passes the controller's torque through.
 """
@@ -56,6 +59,7 @@ class SafetyConfig:
     restoring_stiffness: float = 400.0  # 1/s²
     yield_speed: float = 0.2  # rad/s: a latched joint closing in this fast leaves the task no torque
     nullspace_reach: float = 0.05  # (I − J⁺J)_jj below this: the null space cannot move joint j
+    hold_grasp: bool = True  # refuse π's release while the handle is held: letting go is Γ's, after β
 
     def __post_init__(self) -> None:
         require(all(k > 0 for k in self.max_stiffness), "max_stiffness", "expected positive numbers")
@@ -78,6 +82,7 @@ class SafetyCounters:
     restoring: int = 0  # past σ2 (until back past σ1), restoring torque active
     task_scaled: int = 0  # the task's torque shortened to fit the torque and rate limits
     safety_scaled: int = 0  # σ's own recovery torque shortened to fit the torque limits
+    release_refused: int = 0  # control steps in which π's gripper entry would have let go of a held handle
 
     @property
     def total(self) -> int:
@@ -118,6 +123,17 @@ class SafetyEnvelope:
             self.counters.stiffness_capped += 1
             return target._replace(stiffness=np.minimum(target.stiffness, cap))
         return target
+
+    def keep_grasp(self, target: OSCTarget, holding: bool) -> OSCTarget:
+        """Close the gripper instead of opening it while ``holding`` (once per control step).
+
+        Why in σ: every contact skill fails the moment it lets go (B's contact-lost test), so a release
+        during π is never part of a task, only of a policy that has not learned yet -- in two paper-door
+        runs that never learned, π's own release ended about half of the episodes that lost the handle."""
+        if not (self.config.enabled and self.config.hold_grasp and holding) or target.gripper > 0.0:
+            return target
+        self.counters.release_refused += 1
+        return target._replace(gripper=1.0)
 
     def filter(self, dyn: ArmDynamics, command: ControlTorque) -> np.ndarray:
         """The torque to send this physics step."""

@@ -12,5 +12,6 @@ safety:
   nullspace_stiffness: 100.0
   restoring_stiffness: 400.0
   yield_speed: 0.2          # rad/s: past σ2, a joint still closing in this fast leaves the task no torque
+  hold_grasp: true          # while the hand holds the handle, π's release is read as close (docs/control.md)
 gripper: {contact_force: 0.5}
 joint_impedance: {stiffness: 400.0, damping_ratio: 1.0}
