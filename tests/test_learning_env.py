@@ -11,7 +11,7 @@ import torch
 from gymnasium.utils.env_checker import check_env
 
 from cip_tamp.errors import UnknownNameError
-from cip_tamp.learning import ABLATIONS, TASKS, CipEnv, env_id, register_envs
+from cip_tamp.learning import ABLATIONS, TASKS, CipEnv, RewardConfig, env_id, register_envs
 from cip_tamp.learning.experts import ArticulationExpert
 from cip_tamp.learning.grasps import ranked_by_success, smoothed_success
 
@@ -152,6 +152,29 @@ def test_sigma_refuses_a_release_of_the_held_handle_and_the_no_safety_ablation_l
                 assert info["reason"] == "contact_lost" and refused == 0
     finally:
         no_safety.close()
+
+
+def test_a_grasp_start_is_rewarded_for_progress_alone_unless_shaping_is_asked_for(door_env):
+    """From a grasp Φ ≡ 0, so a pull that slips off costs nothing beyond the progress it forgoes;
+    ``grasp_start_shaping`` brings Φ back (it is what every start at home has)."""
+    pull = np.zeros(13)
+    pull[[2, 8, 12]] = -1.0, 1.0, 1.0  # back along the approach axis, stiff
+    shaped = CipEnv("door", "cip", reward_config=RewardConfig(grasp_start_shaping=True))
+    try:
+        for env, has_phi in ((door_env, False), (shaped, True)):
+            env.reset(options={"scene_seed": 100})
+            before = env.fraction()
+            _, r, *_ = env.step(pull)
+            progress = env.reward_config.progress * (env.fraction() - before)
+            assert env.shaped is has_phi
+            assert (abs(r - progress) < 1e-9) is not has_phi
+    finally:
+        shaped.close()
+    home = CipEnv("door", "e2e")
+    try:
+        assert home.shaped  # from home Φ guides the hand to the handle
+    finally:
+        home.close()
 
 
 def test_stable_baselines3_td3_trains_one_of_our_envs(tmp_path):

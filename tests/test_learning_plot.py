@@ -62,11 +62,13 @@ def test_sweep_skips_finished_runs_and_resumes_started_ones(tmp_path):
     assert "door,cip,1,20,0.900 ± 0.000" in text and (tmp_path / "curves.png").exists()
 
 
-def test_sweep_passes_its_td3_options_and_action_frame_to_every_run(tmp_path):
+def test_sweep_passes_its_td3_options_action_frame_and_shaping_to_every_run(tmp_path):
     parser = argparse.ArgumentParser()
     add_arguments(parser)
     args = dataclass_from_args(SweepArgs, parser.parse_args(["--tasks", "door", "--ablations", "cip", "--seeds", "2",
                                                             "--td3-n-step", "3", "--action-frame", "world",
-                                                            "--out", str(tmp_path)]))
-    assert [(a.seed, a.td3.n_step, a.action_frame) for a in plan(args)] == [(0, 3, "world"), (1, 3, "world")]
+                                                            "--grasp-start-shaping", "--out", str(tmp_path)]))
+    runs = [(a.seed, a.td3.n_step, a.action_frame, a.reward.grasp_start_shaping) for a in plan(args)]
+    assert runs == [(0, 3, "world", True), (1, 3, "world", True)]
     assert SweepArgs().action_frame == TrainArgs().action_frame == "tcp"
+    assert SweepArgs().grasp_start_shaping is TrainArgs().grasp_start_shaping is False

@@ -81,6 +81,7 @@ class CipEnv(gym.Env):
         self.profile = load_profile("default")
         self.initiation = GraspInitiationSet(object_grasps(self._handle_link(), self.task.grasp_pitches), ucb_c)
         home = self.ablation.start == "home"
+        self.shaped = home or self.reward_config.grasp_start_shaping  # Φ ≡ 0 otherwise (see rewards)
         self.horizon = HOME_HORIZON_FACTOR * self.task.horizon if home else self.task.horizon
         never = self.horizon + 1  # e2e holds nothing at first: no contact-lost or stuck test
         self.failure = FailureConfig(timeout_steps=self.horizon,
@@ -185,6 +186,8 @@ class CipEnv(gym.Env):
 
     # ---- observation -----------------------------------------------------------------------------
     def _potential(self, held: bool | None = None) -> float:
+        if not self.shaped:
+            return 0.0
         held = self.held() if held is None else held
         X_WT = self.world.proprioception().X_WT
         return potential(self.reward_config, float(np.linalg.norm(self.handle_position() - X_WT.translation)), held)

@@ -7,6 +7,11 @@ handle and keeps it holding on, without changing which policies are optimal amon
 episode alike; the progress term is the task itself, in fractions of the joint's travel so one weight
 fits doors (rad) and drawers (m). Φ is not zeroed at a terminal state, so ending with the handle held
 is worth ``grasp`` more than ending after letting go: a deliberate bonus for keeping hold.
+
+Why Φ only for starts at home (``grasp_start_shaping`` off): from a grasp the head has done the
+reaching and σ keeps the hand closed, so Φ changes only when a pull slips off the handle. Before any
+pull has broken a door's catch, that makes every pull a risk and pushing into the door a safe
+nothing: an early actor learns not to pull (``docs/learning.md``).
 """
 
 from __future__ import annotations
@@ -23,6 +28,7 @@ class RewardConfig:
     reach: float = 1.0  # per metre TCP-to-handle
     grasp: float = 0.5  # potential of holding the handle
     success_bonus: float = 10.0
+    grasp_start_shaping: bool = False  # Φ also from a grasp start (every result before the switch had it)
 
     def __post_init__(self) -> None:
         require(0.0 < self.gamma <= 1.0, "gamma", "expected a discount in (0, 1]")

@@ -40,6 +40,7 @@ class SweepArgs:
     address: str = ""  # Ray cluster address ('auto', 'ray://host:10001'); empty: a local Ray
     parallel: int = 1  # runs at once on a local Ray (this machine: 1, its 2 cores are shared)
     action_frame: ActionFrame = TrainArgs.action_frame  # axes every run's actions are read in (tcp, world)
+    grasp_start_shaping: bool = TrainArgs.grasp_start_shaping  # reward shaping Φ from a grasp start too
     td3: TD3Config = field(default_factory=TD3Config)  # the same TD3 options for every run (--td3-...)
 
     def __post_init__(self) -> None:
@@ -73,7 +74,8 @@ def plan(args: SweepArgs) -> list[TrainArgs]:
                     todo.append(TrainArgs(task=t, ablation=a, episodes=args.episodes, seed=seed, out=str(folder),
                                           eval_every=args.eval_every, eval_episodes=args.eval_episodes,
                                           resume=(folder / CHECKPOINT).exists(), progress=False,
-                                          action_frame=args.action_frame, td3=args.td3))
+                                          action_frame=args.action_frame,
+                                          grasp_start_shaping=args.grasp_start_shaping, td3=args.td3))
     return todo
 
 

@@ -73,6 +73,7 @@ class TrainArgs:
     demo_batch_size: int = 64
     buffer_size: int = 200_000
     updates_per_step: int = 1
+    grasp_start_shaping: bool = False  # reward shaping Φ from a grasp start too (RewardConfig)
     threads: int = 1  # torch threads: 1 lets two runs share this machine's 2 cores
     progress: bool = True
     td3: TD3Config = field(default_factory=TD3Config)
@@ -85,6 +86,10 @@ class TrainArgs:
         require(self.ucb_c >= 0.0, "ucb_c", "expected a non-negative exploration weight")
         require(self.eval_every % self.checkpoint_every == 0, "eval_every",
                 f"expected a multiple of checkpoint_every ({self.checkpoint_every})")
+
+    @property
+    def reward(self) -> RewardConfig:
+        return RewardConfig(gamma=self.td3.gamma, grasp_start_shaping=self.grasp_start_shaping)
 
 
 @dataclass
@@ -136,7 +141,7 @@ def run_episode(env: CipEnv, act, seed: int, options: dict | None = None, on_ste
 def evaluate(agent: TD3, args: TrainArgs, initiation: dict) -> list[dict]:
     """``eval_episodes`` deterministic episodes on fixed scenes; the initiation set is read, not updated."""
     env = CipEnv(args.task, args.ablation, start_mode=args.eval_start, learn_initiation=False,
-                 reward_config=RewardConfig(gamma=args.td3.gamma), action_frame=args.action_frame)
+                 reward_config=args.reward, action_frame=args.action_frame)
     env.initiation = GraspInitiationSet.from_dict(initiation)
     try:
         return [run_episode(env, agent.act, EVAL_SEED + i) for i in range(args.eval_episodes)]
@@ -191,7 +196,7 @@ class Trainer:
             self.state.initiation = self.env.initiation.to_dict()
             self.env.close()
         self.env = CipEnv(self.args.task, self.args.ablation, start_mode=self.args.train_start,
-                          reward_config=RewardConfig(gamma=self.args.td3.gamma), ucb_c=self.args.ucb_c,
+                          reward_config=self.args.reward, ucb_c=self.args.ucb_c,
                           action_frame=self.args.action_frame)
         if self.state.initiation:
             self.env.initiation = GraspInitiationSet.from_dict(self.state.initiation)
