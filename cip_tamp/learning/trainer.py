@@ -73,7 +73,7 @@ class TrainArgs:
     demo_batch_size: int = 64
     buffer_size: int = 200_000
     updates_per_step: int = 1
-    grasp_start_shaping: bool = False  # reward shaping Φ from a grasp start too (RewardConfig)
+    grasp_start_shaping: bool = RewardConfig.grasp_start_shaping  # reward shaping Φ from a grasp start too
     threads: int = 1  # torch threads: 1 lets two runs share this machine's 2 cores
     progress: bool = True
     td3: TD3Config = field(default_factory=TD3Config)
