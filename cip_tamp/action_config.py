@@ -14,7 +14,9 @@ from typing import Literal, get_args
 
 from cip_tamp.schema import require
 
-ActionFrame = Literal["world", "tcp"]  # the robot base's axes, or the hand's own at its measured pose
+# the robot base's axes; the hand's own at its measured pose; the hand's turned half a turn about its
+# approach axis when its x axis points down the held bar (the grasp's mirrored wrist roll reads alike)
+ActionFrame = Literal["world", "tcp", "grip"]
 ACTION_FRAMES: tuple[str, ...] = get_args(ActionFrame)
 
 

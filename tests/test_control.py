@@ -22,6 +22,7 @@ from cip_tamp.control import (
     Termination,
     decode_action,
     encode_action,
+    grip_mirrored,
     load_control_config,
     osc_torque,
 )
@@ -73,6 +74,26 @@ def test_a_tcp_frame_action_moves_and_stiffens_along_the_hands_axes():
     iso = np.r_[0.4, -0.2, 0.1, 0, 0, 0, np.full(6, 0.5), 1.0]
     assert np.allclose(encode_action(X, decode_action(iso, X).X_WD, np.full(3, 225.0), np.full(3, 225.0), 1.0,
                                      tcp)[:3], R.T @ iso[:3])
+
+
+def test_a_grip_frame_action_reads_alike_from_both_wrist_rolls_of_a_grasp():
+    """Mirrored, the grip frame reads an action as the hand's axes would after half a turn about the
+    approach axis: the hand of the other wrist roll moves to the same place; unmirrored it is the tcp
+    frame; encode inverts decode either way."""
+    X = pin.SE3(pin.exp3(np.array([0.3, -1.2, 0.8])), np.array([0.4, 0.1, 0.3]))
+    turned = X * pin.SE3(np.diag([-1.0, -1.0, 1.0]), np.zeros(3))  # the other roll, same place
+    a = np.array([1, -0.4, 0.5, 0.2, -0.6, 0.3, -1, 0, 1, 1, -1, 0, 0.3])
+    grip, tcp = ActionConfig(frame="grip"), ActionConfig(frame="tcp")
+    mirrored, other = decode_action(a, turned, grip, mirrored=True), decode_action(a, X, tcp)
+    assert np.allclose(mirrored.X_WD.translation, other.X_WD.translation)
+    assert np.allclose(mirrored.X_WD.rotation, other.X_WD.rotation @ np.diag([-1.0, -1.0, 1.0]))
+    assert np.allclose(mirrored.stiffness, other.stiffness) and mirrored.gripper == other.gripper
+    assert np.allclose(encode_action(turned, mirrored.X_WD, mirrored.kp, mirrored.kr, 0.3, grip, mirrored=True), a)
+    assert np.allclose(decode_action(a, X, grip).X_WD.homogeneous, other.X_WD.homogeneous)
+    assert np.allclose(decode_action(a, X, tcp, mirrored=True).X_WD.homogeneous, other.X_WD.homogeneous)
+    x_up_the_bar = pin.exp3(np.array([0.0, -np.pi / 2, 0.0]))  # hand x along the bar (handle z = world z)
+    assert not grip_mirrored(x_up_the_bar, np.eye(3))
+    assert grip_mirrored(x_up_the_bar @ np.diag([-1.0, -1.0, 1.0]), np.eye(3))
 
 
 def test_the_stiffness_floor_is_where_the_action_range_starts():

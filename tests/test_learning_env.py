@@ -200,3 +200,29 @@ def test_evaluation_starts_from_the_grasp_with_evidence_not_the_barely_tried_one
     rate = smoothed_success(successes, tries)
     assert np.isclose(rate[3], 1 / 35)  # untried: the overall rate, 1 success in 35 tries
     assert np.allclose(smoothed_success(np.zeros(3), np.zeros(3)), 0.5)  # nothing tried: Laplace
+
+
+def test_the_grip_frame_reads_up_the_bar_from_either_wrist_roll():
+    """In the grip frame +x is up the handle's bar whichever wrist roll the start grasp has, so what a
+    policy learns from one roll is the same action from the other; in the hand's own axes (tcp) it is
+    the opposite one. Read from the target the controller holds at each start."""
+    up_the_bar = np.zeros(13)
+    up_the_bar[0], up_the_bar[12] = 1.0, 1.0
+    along: dict[tuple[str, bool], list[float]] = {}
+    for frame in ("grip", "tcp"):
+        env = CipEnv("door", "mv", action_frame=frame)  # mv: uniform over the start grasps
+        try:
+            for seed in range(8):
+                env.reset(seed=seed, options={"scene_seed": 100 + seed})
+                mirrored_roll = env.grasp.params[0] > 1.0  # roll π
+                assert env.phase.mirrored is mirrored_roll
+                bar = env.world.link_pose(env.scene_object.name, env.part.handle_link).rotation[:, 2]
+                X_WT = env.world.proprioception().X_WT
+                target = env.loop.step(up_the_bar, reading=env.reading, holding=True,
+                                       mirrored=env.phase.mirrored).target
+                along.setdefault((frame, mirrored_roll), []).append((target.X_WD.translation - X_WT.translation) @ bar)
+        finally:
+            env.close()
+    assert set(along) == {("grip", False), ("grip", True), ("tcp", False), ("tcp", True)}
+    assert min(along["grip", False] + along["grip", True] + along["tcp", False]) > 0.02  # of 0.025 m
+    assert max(along["tcp", True]) < -0.02

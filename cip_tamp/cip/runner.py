@@ -21,6 +21,7 @@ from cip_tamp.control import (
     SuccessConfig,
     Termination,
     Verdict,
+    grip_mirrored,
     opening,
 )
 
@@ -45,11 +46,18 @@ class PolicyPhase:
         self.termination = Termination(loop.world.robot.spec, SuccessConfig(part, success_fraction * self.travel),
                                        failure or FailureConfig())
         self._held = False  # after the last step: σ keeps a held handle held (SafetyConfig.hold_grasp)
+        self.mirrored = False  # the grip frame's half turn, fixed for the execution at reset()
 
     def reset(self) -> None:
-        """Call once the hand is where π starts (closed on the handle, or at home for e2e)."""
+        """Call once the hand is where π starts (closed on the handle, or at home for e2e).
+
+        The grip frame's mirror is decided here, once: the hand may turn far with the handle later,
+        and one execution must read its actions in one frame."""
         self.termination.reset()
         self._held = self.held()
+        world = self.loop.world
+        self.mirrored = grip_mirrored(world.proprioception().X_WT.rotation,
+                                      world.link_pose(self.object.name, self.part_spec.handle_link).rotation)
 
     def fraction(self) -> float:
         q, _ = self.loop.world.object_joint_state(self.part)
@@ -60,7 +68,7 @@ class PolicyPhase:
 
     def step(self, action: np.ndarray) -> PolicyStep:
         action = np.asarray(action, dtype=float)
-        self.loop.step(action, reading=self.reading, holding=self._held)
+        self.loop.step(action, reading=self.reading, holding=self._held, mirrored=self.mirrored)
         q, _ = self.loop.world.arm_state()
         held, fraction = self.held(), self.fraction()
         self._held = held

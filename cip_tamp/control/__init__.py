@@ -1,7 +1,14 @@
 """Control: the 13-D variable-impedance OSC action, joint-space tracking, σ, Γ, and β/B."""
 
 from cip_tamp.action_config import ACTION_FRAMES, ActionConfig, ActionFrame
-from cip_tamp.control.action import ACTION_DIM, ActionError, OSCTarget, decode_action, encode_action
+from cip_tamp.control.action import (
+    ACTION_DIM,
+    ActionError,
+    OSCTarget,
+    decode_action,
+    encode_action,
+    grip_mirrored,
+)
 from cip_tamp.control.dynamics import ArmDynamics, ArmDynamicsModel, ControlTorque
 from cip_tamp.control.gripper import Grasp, GraspController, GripperConfig
 from cip_tamp.control.joint_impedance import JointImpedanceConfig, JointTrajectory, joint_impedance_torque
@@ -23,6 +30,6 @@ __all__ = [
     "ControlLoop", "ControlTorque", "Evidence", "FailureConfig", "Grasp", "GraspController",
     "GripperConfig", "JointImpedanceConfig", "JointTrajectory", "OSCConfig", "OSCTarget", "Reason",
     "SafetyConfig", "SafetyCounters", "SafetyEnvelope", "StepReport", "SuccessConfig", "Termination",
-    "Verdict", "decode_action", "encode_action", "joint_impedance_torque", "load_control_config",
+    "Verdict", "decode_action", "encode_action", "grip_mirrored", "joint_impedance_torque", "load_control_config",
     "opening", "osc_torque", "pose_error",
 ]

@@ -4,13 +4,21 @@ Layout of ``a ∈ [−1, 1]¹³``: Δ position (3), Δ orientation as an axis-an
 stiffness (3), diagonal rotation stiffness (3), gripper (1; > 0 closes), read as its
 :class:`~cip_tamp.action_config.ActionConfig` says: stiffness from ``min_stiffness`` at −1 to
 ``max_stiffness`` at +1, the first twelve entries in an :data:`ActionFrame`, ``"world"`` (the robot
-base's axes) or ``"tcp"`` (the hand's own axes at the measured pose, stiffness included: its diagonal
-then lies along the hand's axes, a full matrix in the world).
+base's axes), ``"tcp"`` (the hand's own axes at the measured pose, stiffness included: its diagonal
+then lies along the hand's axes, a full matrix in the world) or ``"grip"`` (the hand's axes,
+``mirrored``: turned half a turn about the approach axis, when the execution's grasp has the hand's x
+axis pointing down the bar; :func:`grip_mirrored`).
 
 Why a TCP frame: holding a handle, the hand turns with it, so an action that pulls along the hand's
 approach axis and is stiff along it stays the right action through a whole door swing, and is the
 same action from every grasp; in world axes it has to be recomputed from the hand's orientation at
 every step. Learned skills record the reading they were trained with (``SkillSpec.action.config``).
+
+Why the grip frame: a parallel-jaw hand is symmetric under half a turn about its approach axis, so a
+bar can be held with either wrist roll and the two grasps put the hand in the same place; in the
+hand's own axes the same world motion is then an action with Δx, Δy, ωx, ωy negated, and one policy
+trained from both rolls is pulled towards opposite actions. Mirroring the axes of one roll makes the
+two read alike.
 
 Why deltas from the *measured* TCP pose (robosuite's convention, which the paper's reference code
 uses): with a zero action the arm holds still in free space and yields to contact instead of winding
@@ -61,13 +69,31 @@ def _checked(action: np.ndarray) -> np.ndarray:
     return np.minimum(np.maximum(a, -1.0), 1.0)  # np.clip's values, without its dispatch overhead
 
 
-def decode_action(action: np.ndarray, X_WT: pin.SE3, config: ActionConfig = WORLD_READING) -> OSCTarget:
-    """Map an action (clipped to [−1, 1]) at measured TCP pose ``X_WT`` to the target the OSC holds."""
-    a = _checked(action)
+# Half a turn about the approach axis (TCP z) negates the hand's x and y: Δx, Δy, ωx, ωy change sign,
+# the diagonal stiffnesses do not.
+_MIRROR = np.array([-1.0, -1.0, 1.0, -1.0, -1.0, 1.0] + [1.0] * 7)
+
+
+def grip_mirrored(R_WT: np.ndarray, R_WH: np.ndarray) -> bool:
+    """Whether the grip frame mirrors the hand at this grasp: its x axis points down the handle's bar
+    (the handle frame's z, :mod:`cip_tamp.scene.handles`), as the grasps with wrist roll π have it."""
+    return float(np.dot(R_WT[:, 0], R_WH[:, 2])) < 0.0
+
+
+def _in_hand_axes(a: np.ndarray, config: ActionConfig, mirrored: bool) -> np.ndarray:
+    """An action in the grip frame as the same action in the hand's own axes (an involution)."""
+    return a * _MIRROR if config.frame == "grip" and mirrored else a
+
+
+def decode_action(action: np.ndarray, X_WT: pin.SE3, config: ActionConfig = WORLD_READING,
+                  mirrored: bool = False) -> OSCTarget:
+    """Map an action (clipped to [−1, 1]) at measured TCP pose ``X_WT`` to the target the OSC holds;
+    ``mirrored`` (see :func:`grip_mirrored`) only matters in the grip frame."""
+    a = _in_hand_axes(_checked(action), config, mirrored)
     dp, dr = config.max_translation * a[0:3], config.max_rotation * a[3:6]
     lo = config.min_stiffness
     stiffness = lo + 0.5 * (a[6:12] + 1.0) * (config.max_stiffness - lo)
-    if config.frame == "tcp":
+    if config.frame != "world":
         R = X_WT.rotation
         return OSCTarget(pin.SE3(np.dot(R, pin.exp3(dr)), X_WT.translation + np.dot(R, dp)), stiffness,
                          float(a[12]), R.copy())
@@ -81,6 +107,7 @@ def encode_action(
     kr: np.ndarray,
     gripper: float,
     config: ActionConfig = WORLD_READING,
+    mirrored: bool = False,
 ) -> np.ndarray:
     """The inverse of :func:`decode_action` (for scripted experts); ``kp`` and ``kr`` are diagonal
     stiffnesses along the config's frame's axes (an isotropic one is the same in both), clipped to
@@ -90,13 +117,13 @@ def encode_action(
     would bend it), so the arm still heads straight at ``X_WD``.
     """
     dp_w, dr_w = X_WD.translation - X_WT.translation, pin.log3(X_WD.rotation @ X_WT.rotation.T)
-    if config.frame == "tcp":  # R_d = R exp(ω_T) = exp(R ω_T) R, so ω_T = Rᵀ ω_W; Δp likewise
+    if config.frame != "world":  # R_d = R exp(ω_T) = exp(R ω_T) R, so ω_T = Rᵀ ω_W; Δp likewise
         dp_w, dr_w = X_WT.rotation.T @ dp_w, X_WT.rotation.T @ dr_w
     dp = _shorten(dp_w / config.max_translation)
     dr = _shorten(dr_w / config.max_rotation)
     lo = config.min_stiffness
     k = 2.0 * (np.concatenate([kp, kr]) - lo) / (config.max_stiffness - lo) - 1.0
-    return np.clip(np.concatenate([dp, dr, k, [gripper]]), -1.0, 1.0)
+    return _in_hand_axes(np.clip(np.concatenate([dp, dr, k, [gripper]]), -1.0, 1.0), config, mirrored)
 
 
 def _shorten(v: np.ndarray) -> np.ndarray:

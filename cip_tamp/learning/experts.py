@@ -70,8 +70,8 @@ class ArticulationExpert:
             if np.linalg.norm(target.translation - X_WT.translation) < (REACHED if len(self.waypoints) <= 2
                                                                          else PASSED):
                 self.waypoints.pop(0)
-            return encode_action(X_WT, target, kp, kr, -1.0, self.env.reading)
+            return encode_action(X_WT, target, kp, kr, -1.0, self.env.reading, self.env.phase.mirrored)
         self.closing += 1
         if self.closing >= CLOSE_STEPS:
             self._hold()
-        return encode_action(X_WT, X_WT, kp, kr, 1.0, self.env.reading)
+        return encode_action(X_WT, X_WT, kp, kr, 1.0, self.env.reading, self.env.phase.mirrored)

@@ -39,7 +39,7 @@ class SweepArgs:
     out: str = "runs/sweep"  # one folder per run, plus summary.csv and curves.png
     address: str = ""  # Ray cluster address ('auto', 'ray://host:10001'); empty: a local Ray
     parallel: int = 1  # runs at once on a local Ray (this machine: 1, its 2 cores are shared)
-    action_frame: ActionFrame = TrainArgs.action_frame  # axes every run's actions are read in (tcp, world)
+    action_frame: ActionFrame = TrainArgs.action_frame  # axes every run's actions are read in (grip, tcp, world)
     grasp_start_shaping: bool = TrainArgs.grasp_start_shaping  # reward shaping Φ from a grasp start too
     td3: TD3Config = field(default_factory=TD3Config)  # the same TD3 options for every run (--td3-...)
 

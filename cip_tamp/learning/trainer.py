@@ -68,7 +68,7 @@ class TrainArgs:
     demo_tries: int = 30  # expert episodes tried at most per 10 demonstrations wanted
     exploration_noise: float = 0.1
     ucb_c: float = 1.0  # exploration weight c of the UCB over start grasps (cip, cip_bc)
-    action_frame: ActionFrame = ACTION_FRAME  # axes the 13-D action is read in: the hand's (tcp) or the robot base's (world)
+    action_frame: ActionFrame = ACTION_FRAME  # axes the 13-D action is read in: the hand's (tcp), the hand's alike for both wrist rolls (grip), the robot base's (world)
     batch_size: int = 256
     demo_batch_size: int = 64
     buffer_size: int = 200_000
