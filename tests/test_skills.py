@@ -166,6 +166,8 @@ def test_missing_files_are_refused(tmp_path):
         load_skill(path)
     with pytest.raises(SkillFileError, match="not a skill folder"):
         load_skill(tmp_path / "nothing")
+    with pytest.raises(SkillFileError, match="not a skill folder: no skill.yaml in it"):
+        load_skill(tmp_path)  # a folder, but not a skill's
 
 
 # --- the library -----------------------------------------------------------------------------------

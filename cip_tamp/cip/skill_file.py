@@ -147,8 +147,9 @@ def _load_weights(path: Path, data: bytes, expected: dict[str, tuple[int, ...]])
 def read_spec(folder: Path | str) -> SkillSpec:
     """Only ``skill.yaml`` (validated), without reading or checking the other files."""
     folder = Path(folder)
-    if not folder.is_dir():
-        raise SkillFileError(folder, "not a skill folder (expected a folder holding skill.yaml)")
+    if not (folder / SKILL_YAML).is_file():
+        raise SkillFileError(folder, f"not a skill folder: no {SKILL_YAML} in it (a skill folder holds "
+                                     f"{SKILL_YAML}, {POLICY_FILE} and {INITIATION_FILE})")
     return load_yaml(SkillSpec, folder / SKILL_YAML)
 
 
