@@ -56,6 +56,22 @@ def test_smoke_run_with_demonstrations_writes_metrics_and_a_skill(tmp_path):
     assert reading.frame == "tcp" and reading.min_stiffness == 10.0
 
 
+def test_a_trained_skill_acts_with_the_averaged_actor_unless_told_otherwise(tmp_path):
+    saved = {}
+    for choice, network in (("averaged", "actor_target"), ("online", "actor")):
+        trainer = Trainer(small(tmp_path / choice, episodes=2, td3=TD3Config(hidden=(32, 32), deployed_actor=choice)))
+        trainer.train()
+        skill = load_skill(tmp_path / choice / "skill")
+        expected = getattr(trainer.agent, network).state_dict()
+        assert all(torch.equal(skill.weights[k], expected[k]) for k in expected)
+        assert skill.spec.components["training"]["deployed_actor"] == choice
+        obs = np.zeros(len(OBSERVATION_NAMES), np.float32)
+        assert np.array_equal(trainer.agent.act(obs, deployed=True), bind_policy(skill).policy(obs))
+        saved[choice] = skill.weights
+    # the same run (same seed) either way, so the two skills differ only by which actor was saved
+    assert any(not torch.equal(saved["averaged"][k], saved["online"][k]) for k in saved["online"])
+
+
 def test_resume_without_a_checkpoint_is_a_one_line_error(tmp_path):
     with pytest.raises(CheckpointError, match="no checkpoint"):
         Trainer(small(tmp_path / "none", resume=True))

@@ -24,6 +24,7 @@ from __future__ import annotations
 
 import copy
 from dataclasses import dataclass
+from typing import Literal
 
 import numpy as np
 import torch
@@ -31,6 +32,8 @@ from torch import nn
 
 from cip_tamp.learning.replay import Batch
 from cip_tamp.schema import require
+
+DeployedActor = Literal["averaged", "online"]
 
 
 @dataclass(frozen=True)
@@ -53,6 +56,7 @@ class TD3Config:
     critic_layer_norm: bool = True  # normalise the critics' hidden layers
     bc_weight: float = 10.0  # λ_BC; 0 switches BC off. Large: the RL term (≈1 per unit action) then
     # moves π only ≈ 1/(2λ) from a kept demo action while the critic is still poor
+    deployed_actor: DeployedActor = "averaged"  # actor evaluated and saved as the skill: the Polyak average of the actor's weights (the target actor) or the last online one
 
     def __post_init__(self) -> None:
         require(len(self.hidden) >= 1 and all(h > 0 for h in self.hidden), "hidden", "expected positive layer sizes")
@@ -127,9 +131,19 @@ class TD3:
         self.critic_opt = torch.optim.Adam(self.critic.parameters(), lr=config.critic_lr)
         self.updates = 0
 
-    def act(self, obs: np.ndarray) -> np.ndarray:
+    @property
+    def deployed(self) -> Actor:
+        """The actor a trained skill acts with (``deployed_actor``): by default the target actor, the
+        Polyak average of the online actor's weights over its last ~1/τ steps. Why: the online actor
+        swings from one evaluation to the next (a door run at 1.0, then 0.0 ten episodes later); the
+        average moves slowly, and it is the actor the critics' targets already trust."""
+        return self.actor_target if self.config.deployed_actor == "averaged" else self.actor
+
+    def act(self, obs: np.ndarray, deployed: bool = False) -> np.ndarray:
+        """π(obs): the online actor (what exploration perturbs), or with ``deployed`` the :attr:`deployed` one."""
+        net = self.deployed if deployed else self.actor
         with torch.no_grad():
-            return self.actor(torch.as_tensor(obs, dtype=torch.float32)[None])[0].numpy()
+            return net(torch.as_tensor(obs, dtype=torch.float32)[None])[0].numpy()
 
     def update(self, batch: Batch, demo: Batch | None = None, bc_only: bool = False) -> dict[str, float]:
         """One critic step, and every ``policy_delay`` an actor step; ``bc_only`` (pre-training on the

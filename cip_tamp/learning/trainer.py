@@ -144,7 +144,8 @@ def evaluate(agent: TD3, args: TrainArgs, initiation: dict) -> list[dict]:
                  reward_config=args.reward, action_frame=args.action_frame)
     env.initiation = GraspInitiationSet.from_dict(initiation)
     try:
-        return [run_episode(env, agent.act, EVAL_SEED + i) for i in range(args.eval_episodes)]
+        return [run_episode(env, lambda obs: agent.act(obs, deployed=True), EVAL_SEED + i)
+                for i in range(args.eval_episodes)]
     finally:
         env.close()
 
@@ -314,9 +315,9 @@ class Trainer:
         last = self.state.metrics[-1] if self.state.metrics else {}
         training = {"ablation": self.args.ablation, "episodes": self.state.episode, "seed": self.args.seed,
                     "env_steps": self.state.env_steps, "demonstrations": self.state.demos,
-                    "n_step": self.args.td3.n_step,
+                    "n_step": self.args.td3.n_step, "deployed_actor": self.args.td3.deployed_actor,
                     "eval_success_rate": last.get("success_rate"), "wall_time_s": last.get("wall_time")}
-        save_trained_skill(folder, self.task, self.args.ablation, self.agent.actor, self.args.td3.hidden,
+        save_trained_skill(folder, self.task, self.args.ablation, self.agent.deployed, self.args.td3.hidden,
                            self.state.initiation, training, self.env.reading)
         return folder
 
