@@ -99,21 +99,33 @@ class Atom:
 class Not:
     arg: Formula
 
+    def __str__(self) -> str:
+        return f"(not {self.arg})"
+
 
 @dataclass(frozen=True)
 class And:
     args: tuple[Formula, ...]
+
+    def __str__(self) -> str:
+        return f"(and {' '.join(map(str, self.args))})"
 
 
 @dataclass(frozen=True)
 class Or:
     args: tuple[Formula, ...]
 
+    def __str__(self) -> str:
+        return f"(or {' '.join(map(str, self.args))})"
+
 
 @dataclass(frozen=True)
 class Imply:
     left: Formula
     right: Formula
+
+    def __str__(self) -> str:
+        return f"(imply {self.left} {self.right})"
 
 
 @dataclass(frozen=True)
@@ -123,6 +135,10 @@ class Quantified:
     kind: str
     variables: tuple[tuple[str, str], ...]
     body: Formula
+
+    def __str__(self) -> str:
+        typed = " ".join(f"?{name} - {type_}" for name, type_ in self.variables)
+        return f"({self.kind} ({typed}) {self.body})"
 
 
 Formula = Atom | Not | And | Or | Imply | Quantified

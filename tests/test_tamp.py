@@ -130,6 +130,13 @@ def test_malformed_goal_says_where(goal, where):
     assert "\n" not in str(err.value)
 
 
+@pytest.mark.parametrize("text", ["(and (open drawer1) (not (open door1)))",
+                                  "(forall (?b - door) (imply (blocks ?b drawer1) (open ?b)))",
+                                  "(or (open door1) (exists (?d - drawer) (open ?d)))"])
+def test_a_goal_prints_back_as_the_pddl_it_was_read_from(text):
+    assert str(parse_goal(text)) == text
+
+
 def test_unknown_predicate_and_object_list_the_known_ones(kitchen, library):
     with pytest.raises(UnknownNameError, match=r"unknown predicate 'opened'; known: blocks, closed, open\. "
                                                r"Did you mean 'open'"):
@@ -148,6 +155,12 @@ def test_unreachable_goal_names_the_facts(kitchen):
     assert err.value.facts == ["(open drawer1)"]
     with pytest.raises(UnreachableGoalError, match=r"\(not \(blocks door1 drawer1\)\)"):
         plan_task(kitchen, drawer_only, world(), parse_goal("(not (blocks door1 drawer1))"))
+
+
+def test_a_self_contradicting_goal_is_named_not_handed_to_the_engines(kitchen, library):
+    with pytest.raises(UnreachableGoalError, match=r"the goal \(and \(open drawer1\) \(not \(open drawer1\)\)\) contradicts itself .*drop one of") as err:
+        plan_task(kitchen, library, world(), parse_goal("(and (open drawer1) (not (open drawer1)))"))
+    assert "\n" not in str(err.value)
 
 
 def test_missing_skill(kitchen):

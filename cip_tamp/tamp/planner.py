@@ -4,7 +4,8 @@ Engines are tried in the order the profile (``planner/task.yaml``) lists -- Fast
 pyperplan as the fallback. An engine that cannot read the problem's features (pyperplan has no
 quantifiers or negative conditions) gets it compiled down first; an engine that is missing, errors
 or times out hands over to the next. "No plan" is always explained: a missing skill, which goal facts
-no skill sequence reaches, or (if each is reachable alone) that they are not reachable together.
+no skill sequence reaches, that the goal contradicts itself, or (if each fact is reachable alone)
+that they are not reachable together.
 """
 
 from __future__ import annotations
@@ -19,7 +20,7 @@ from typing import Literal
 from unified_planning.engines import CompilationKind, PlanGenerationResultStatus
 from unified_planning.engines.results import POSITIVE_OUTCOMES
 from unified_planning.exceptions import UPException
-from unified_planning.shortcuts import Compiler, OneshotPlanner, get_environment
+from unified_planning.shortcuts import And, Compiler, OneshotPlanner, get_environment
 
 from cip_tamp.cip.interface import CIP
 from cip_tamp.errors import CipTampError
@@ -140,7 +141,8 @@ def _solve_with(engine: str, problem, timeout_s: float):
             with OneshotPlanner(name=engine) as planner:
                 result = planner.solve(compiled.problem if compiled else problem, timeout=timeout_s)
     except UPException as err:
-        return None, f"{engine}: failed ({type(err).__name__}: {err})", False
+        reason = " ".join(str(err).split())  # engines' messages can span lines; errors here are one line
+        return None, f"{engine}: failed ({type(err).__name__}: {reason})", False
     if result.status in POSITIVE_OUTCOMES:
         actions = result.plan.actions
         if compiled is not None:
@@ -162,6 +164,9 @@ def plan_task(domain: PlanningDomain, skills: Iterable[CIP], world: WorldView, g
     by_name: Mapping[str, CIP] = {s.spec.name: s for s in usable}
     _explain_unreachable(domain, usable, state, goal)
     problem = build_problem(domain, usable, state, goal)
+    if problem.environment.simplifier.simplify(And(problem.goals)).is_false():
+        raise UnreachableGoalError([], f"the goal {goal} contradicts itself (it simplifies to false, "
+                                       "whatever the state); drop one of the conflicting facts")
     outcomes = []
     for engine in profile.engines:
         actions, outcome, proven = _solve_with(engine, problem, profile.timeout_s)
