@@ -18,7 +18,7 @@ import torch
 
 from cip_tamp.cip import load_skill
 from cip_tamp.learning import OBSERVATION_NAMES, TD3Config, TrainArgs, Trainer, bind_policy, train
-from cip_tamp.learning.checkpoint import CHECKPOINT, CheckpointError
+from cip_tamp.learning.checkpoint import CHECKPOINT, CheckpointError, load_checkpoint
 
 torch.set_num_threads(1)
 
@@ -75,6 +75,17 @@ def test_a_trained_skill_acts_with_the_averaged_actor_unless_told_otherwise(tmp_
 def test_resume_without_a_checkpoint_is_a_one_line_error(tmp_path):
     with pytest.raises(CheckpointError, match="no checkpoint"):
         Trainer(small(tmp_path / "none", resume=True))
+
+
+@pytest.mark.parametrize("content", [b"not a checkpoint", None])
+def test_a_damaged_checkpoint_is_a_one_line_error_that_never_unpickles(tmp_path, content):
+    if content is None:  # a torch file without the checkpoint's fields
+        torch.save({"agent": {}}, tmp_path / CHECKPOINT)
+    else:
+        (tmp_path / CHECKPOINT).write_bytes(content)
+    with pytest.raises(CheckpointError, match="unreadable checkpoint, damaged .* without --resume") as err:
+        load_checkpoint(tmp_path)
+    assert "\n" not in str(err.value) and "weights_only" not in str(err.value)
 
 
 def test_resume_with_other_network_options_is_a_one_line_error(tmp_path):

@@ -39,9 +39,15 @@ def load_checkpoint(folder: Path) -> tuple[dict, dict[str, dict[str, np.ndarray]
     path = folder / CHECKPOINT
     if not path.exists():
         raise CheckpointError(f"{path}: no checkpoint to resume from (run without --resume first)")
+    damaged = (f"{path}: unreadable checkpoint, damaged or not written by cip-tamp train ({{}}); move it "
+               "away and train without --resume to start over")
     try:
         blob = torch.load(path, weights_only=True)
     except (RuntimeError, EOFError, OSError, pickle.UnpicklingError) as err:  # a damaged or foreign file
-        raise CheckpointError(f"{path}: unreadable checkpoint ({type(err).__name__}: {err})") from None
-    buffers = {name: {k: v.numpy() for k, v in b.items()} for name, b in blob["buffers"].items()}
-    return blob["agent"], buffers, json.loads(blob["meta"]), blob["torch_rng"]
+        # type only: torch's own text spans lines and advises weights_only=False, which would unpickle
+        raise CheckpointError(damaged.format(type(err).__name__)) from None
+    try:
+        buffers = {name: {k: v.numpy() for k, v in b.items()} for name, b in blob["buffers"].items()}
+        return blob["agent"], buffers, json.loads(blob["meta"]), blob["torch_rng"]
+    except (KeyError, TypeError, AttributeError, ValueError) as err:
+        raise CheckpointError(damaged.format(f"{type(err).__name__}: {err}")) from None
