@@ -88,6 +88,13 @@ def test_a_damaged_checkpoint_is_a_one_line_error_that_never_unpickles(tmp_path,
     assert "\n" not in str(err.value) and "weights_only" not in str(err.value)
 
 
+def test_a_fresh_start_refuses_to_overwrite_a_run_folder(tmp_path):
+    (tmp_path / CHECKPOINT).write_bytes(b"a killed run's checkpoint")
+    with pytest.raises(CheckpointError, match="already holds a run .*add --resume"):
+        Trainer(TrainArgs(task="slide", ablation="cip", episodes=2, out=str(tmp_path)))
+    assert (tmp_path / CHECKPOINT).read_bytes() == b"a killed run's checkpoint"
+
+
 def test_resume_with_other_network_options_is_a_one_line_error(tmp_path):
     out = tmp_path / "run"
     train(small(out, episodes=2, td3=TD3Config(hidden=(32, 32), critic_layer_norm=False)))

@@ -167,6 +167,9 @@ class Trainer:
         self.env: CipEnv | None = None
         if args.resume:
             self._restore()
+        elif (self.out / CHECKPOINT).exists():  # a fresh start would overwrite that run's checkpoint
+            raise CheckpointError(f"{self.out} already holds a run ({CHECKPOINT}); add --resume to continue it, "
+                                  "or give another --out")
 
     # ---- checkpoints -----------------------------------------------------------------------------
     def _checkpoint(self) -> None:
