@@ -62,3 +62,12 @@ def test_a_malformed_command_line_is_one_line_exit_2(args, message):
     out = _cli(*args)
     assert out.returncode == 2
     assert out.stderr.count("\n") == 1 and message in out.stderr and "--help" in out.stderr
+
+
+def test_an_unreachable_ray_address_is_one_line_exit_2_in_seconds(tmp_path):
+    """Ray itself waits for good on a closed local port; the sweep must say so and stop."""
+    out = subprocess.run([sys.executable, "-m", "cip_tamp.cli.main", "sweep", "--tasks", "slide", "--ablations", "cip",
+                          "--seeds", "1", "--episodes", "1", "--address", "127.0.0.1:1", "--out", str(tmp_path)],
+                         capture_output=True, text=True, check=False, timeout=60)
+    assert out.returncode == 2
+    assert out.stderr.count("\n") == 1 and "cannot reach the Ray cluster at 127.0.0.1:1" in out.stderr

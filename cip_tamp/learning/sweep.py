@@ -23,6 +23,7 @@ from cip_tamp.learning.plot import load_curves, plot_curves
 from cip_tamp.learning.tasks import ABLATIONS, ablation, task
 from cip_tamp.learning.td3 import TD3Config
 from cip_tamp.learning.trainer import METRICS, TrainArgs, train
+from cip_tamp.ray_cluster import start_ray
 from cip_tamp.schema import require
 
 
@@ -91,9 +92,9 @@ def run_sweep(args: SweepArgs) -> Path:
     todo = plan(args)
     if todo:
         if args.address:
-            ray.init(address=args.address, log_to_driver=False)
+            start_ray(args.address)
         else:
-            ray.init(num_cpus=args.parallel, include_dashboard=False, log_to_driver=False)
+            start_ray(num_cpus=args.parallel, include_dashboard=False)
         try:
             remote = ray.remote(num_cpus=1)(_train_remote)
             pending = [remote.remote(a) for a in todo]

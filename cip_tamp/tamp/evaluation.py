@@ -16,6 +16,7 @@ from typing import Any
 from tqdm import tqdm
 
 from cip_tamp.errors import CipTampError
+from cip_tamp.ray_cluster import start_ray
 from cip_tamp.tamp.session import RunRequest, execute_goal
 
 
@@ -39,7 +40,7 @@ def evaluate(request: RunRequest, scenes: int, ray_address: str | None = None, u
     if use_ray:
         import ray
 
-        ray.init(address=ray_address, ignore_reinit_error=True, log_to_driver=False)
+        start_ray(ray_address, ignore_reinit_error=True)
         remote = ray.remote(_one)
         rows = ray.get([remote.remote(r) for r in requests])
     else:
