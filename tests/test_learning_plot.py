@@ -66,9 +66,10 @@ def test_sweep_passes_its_td3_options_action_frame_and_shaping_to_every_run(tmp_
     parser = argparse.ArgumentParser()
     add_arguments(parser)
     args = dataclass_from_args(SweepArgs, parser.parse_args(["--tasks", "door", "--ablations", "cip", "--seeds", "2",
-                                                            "--td3-n-step", "3", "--action-frame", "world",
+                                                            "--td3-n-step", "3", "--td3-short-step", "2",
+                                                            "--action-frame", "world",
                                                             "--grasp-start-shaping", "--out", str(tmp_path)]))
-    runs = [(a.seed, a.td3.n_step, a.action_frame, a.reward.grasp_start_shaping) for a in plan(args)]
-    assert runs == [(0, 3, "world", True), (1, 3, "world", True)]
+    runs = [(a.seed, a.td3.n_step, a.td3.short_step, a.action_frame, a.reward.grasp_start_shaping) for a in plan(args)]
+    assert runs == [(0, 3, 2, "world", True), (1, 3, 2, "world", True)]
     assert SweepArgs().action_frame == TrainArgs().action_frame == "tcp"
     assert SweepArgs().grasp_start_shaping is TrainArgs().grasp_start_shaping is False

@@ -14,6 +14,7 @@ from cip_tamp.learning.replay import Batch, ReplayBuffer
 from cip_tamp.learning.rewards import RewardConfig, potential, reward
 from cip_tamp.learning.td3 import TD3, TD3Config, bc_loss, q_filter
 from cip_tamp.scene import Box, Link, Shape, pose
+from cip_tamp.schema import InvalidField
 
 torch.set_num_threads(1)  # two threads on a busy 2-core machine are ~70x slower per update
 
@@ -51,9 +52,9 @@ def test_replay_buffer_wraps_and_restores():
     assert all(np.array_equal(x, y) for x, y in zip(buf.sample(rng_a, 4), other.sample(rng_b, 4)))
 
 
-def _filled(n: int, rewards: list[float], terminated: bool) -> ReplayBuffer:
+def _filled(n: int, rewards: list[float], terminated: bool, short: int = 0) -> ReplayBuffer:
     buf = ReplayBuffer(1, 1, 100)
-    writer = NStepWriter(buf, n, gamma=0.5)
+    writer = NStepWriter(buf, n, gamma=0.5, short=short)
     for t, r in enumerate(rewards):
         writer.add(np.full(1, t), np.full(1, t), r, np.full(1, t + 1), terminated and t == len(rewards) - 1)
     writer.end_episode()
@@ -72,6 +73,17 @@ def test_n_step_transitions_sum_rewards_and_stop_at_the_episode_end():
     assert one.reward.ravel()[:2].tolist() == [1.0, 2.0] and one.steps.ravel()[:2].tolist() == [1, 1]
 
 
+def test_a_short_window_is_written_beside_each_long_one_that_spans_more_steps():
+    buf = _filled(3, [1.0, 2.0, 4.0, 8.0], terminated=True, short=1)  # γ = 0.5; pairs (short, long) per step
+    assert buf.obs.ravel()[:len(buf)].tolist() == [0, 0, 1, 1, 2, 2, 3]  # the last window spans 1 step: no pair
+    assert buf.steps.ravel()[:7].tolist() == [1, 3, 1, 3, 1, 2, 1]
+    assert buf.reward.ravel()[:7].tolist() == [1, 3, 2, 6, 4, 8, 8]
+    assert buf.next_obs.ravel()[:7].tolist() == [1, 3, 2, 4, 3, 4, 4]  # the short one bootstraps mid-episode
+    assert buf.done.ravel()[:7].tolist() == [0, 0, 0, 1, 0, 1, 1]
+    with pytest.raises(InvalidField, match="fewer env steps than n_step"):
+        TD3Config(n_step=5, short_step=5)
+
+
 def test_the_critic_bootstraps_with_gamma_to_the_steps_a_transition_spans():
     agent = TD3(1, 1, TD3Config(hidden=(4,), gamma=0.5, policy_noise=0.0, critic_lr=1e-9))
     for net in (agent.critic_target.q1, agent.critic_target.q2):  # Q' = 1 everywhere
@@ -87,16 +99,16 @@ def test_the_critic_bootstraps_with_gamma_to_the_steps_a_transition_spans():
     assert loss == pytest.approx(2 * (0.5 ** 2 + 0.125 ** 2) / 2)
 
 
-@pytest.mark.parametrize("n_step, layer_norm", [(1, False), (3, False), (5, False), (5, True)])
-def test_td3_learns_a_tiny_control_problem(n_step: int, layer_norm: bool):
+@pytest.mark.parametrize("n_step, short_step, layer_norm", [(1, 0, False), (3, 0, False), (5, 0, True), (10, 5, True)])
+def test_td3_learns_a_tiny_control_problem(n_step: int, short_step: int, layer_norm: bool):
     """Drive x to 0: x' = x + 0.2 a, r = -x'^2, 20-step episodes; a random policy scores about -5."""
     torch.manual_seed(0)
     rng = np.random.default_rng(0)
     agent = TD3(1, 1, TD3Config(hidden=(64, 64), actor_lr=1e-3, critic_lr=1e-3, gamma=0.9, n_step=n_step,
-                                critic_layer_norm=layer_norm))
+                                short_step=short_step, critic_layer_norm=layer_norm))
     assert any(isinstance(m, torch.nn.LayerNorm) for m in agent.critic.modules()) is layer_norm
     buf = ReplayBuffer(1, 1, 10_000)
-    writer = NStepWriter(buf, n_step, agent.config.gamma)
+    writer = NStepWriter(buf, n_step, agent.config.gamma, short_step)
 
     def episode(explore: bool) -> float:
         x, ret = rng.uniform(-1, 1, 1).astype(np.float32), 0.0

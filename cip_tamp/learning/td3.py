@@ -45,6 +45,9 @@ class TD3Config:
     # env steps summed per transition before the critic bootstraps; 5, not 1: without demonstrations
     # it learned 17 of 18 task-seed runs to >= 0.8 (one-step 15), with them as many as one-step did
     n_step: int = 5
+    # a shorter window written beside each n-step one (0: none), so the critic learns the two targets'
+    # average; tried with n_step 10 on the doors, not the default (docs/learning.md)
+    short_step: int = 0
     tau: float = 0.005  # Polyak rate of the targets
     policy_noise: float = 0.2  # target smoothing σ̃
     noise_clip: float = 0.5
@@ -64,6 +67,8 @@ class TD3Config:
         require(0.0 < self.tau <= 1.0, "tau", "expected a Polyak rate in (0, 1]")
         require(self.policy_delay >= 1, "policy_delay", "expected at least 1")
         require(self.n_step >= 1, "n_step", "expected at least 1 env step per transition")
+        require(0 <= self.short_step < self.n_step, "short_step",
+                f"expected 0 (none) or fewer env steps than n_step ({self.n_step}); 0 for {self.n_step}-step returns alone")
         require(self.bc_weight >= 0.0, "bc_weight", "expected a non-negative weight")
         require(self.rl_weight > 0.0, "rl_weight", "expected a positive weight")
         require(self.bc_anchor >= 0.0, "bc_anchor", "expected a non-negative weight")

@@ -161,7 +161,7 @@ class Trainer:
         self.buffer = ReplayBuffer(obs_dim, act_dim, args.buffer_size)
         self.demos_wanted = self.ablation.demos if args.demos < 0 else args.demos
         self.demo = ReplayBuffer(obs_dim, act_dim, max(1, 10 * self.task.horizon * self.demos_wanted))
-        self.writer = NStepWriter(self.buffer, args.td3.n_step, args.td3.gamma)
+        self.writer = NStepWriter(self.buffer, args.td3.n_step, args.td3.gamma, args.td3.short_step)
         self.rng = np.random.default_rng(args.seed)
         self.state = RunState()
         self.env: CipEnv | None = None
@@ -233,7 +233,7 @@ class Trainer:
                     break
             if info["success"]:
                 self.state.demos += 1
-                demo_writer = NStepWriter(self.demo, self.args.td3.n_step, self.args.td3.gamma)
+                demo_writer = NStepWriter(self.demo, self.args.td3.n_step, self.args.td3.gamma, self.args.td3.short_step)
                 for o, a, executed, r, o2, term in steps:
                     self.writer.add(o, executed, r, o2, term)
                     demo_writer.add(o, a, r, o2, term)
@@ -318,7 +318,8 @@ class Trainer:
         last = self.state.metrics[-1] if self.state.metrics else {}
         training = {"ablation": self.args.ablation, "episodes": self.state.episode, "seed": self.args.seed,
                     "env_steps": self.state.env_steps, "demonstrations": self.state.demos,
-                    "n_step": self.args.td3.n_step, "deployed_actor": self.args.td3.deployed_actor,
+                    "n_step": self.args.td3.n_step, "short_step": self.args.td3.short_step,
+                    "deployed_actor": self.args.td3.deployed_actor,
                     "eval_success_rate": last.get("success_rate"), "wall_time_s": last.get("wall_time")}
         save_trained_skill(folder, self.task, self.args.ablation, self.agent.deployed, self.args.td3.hidden,
                            self.state.initiation, training, self.env.reading)
