@@ -44,10 +44,10 @@ class TD3Config:
     gamma: float = 0.99
     # env steps summed per transition before the critic bootstraps; 5, not 1: without demonstrations
     # it learned 17 of 18 task-seed runs to >= 0.8 (one-step 15), with them as many as one-step did
-    n_step: int = 5
+    n_step: int = 5  # env steps summed per transition (n-step returns)
     # a shorter window written beside each n-step one (0: none), so the critic learns the two targets'
     # average; tried with n_step 10 on the doors, not the default (docs/learning.md)
-    short_step: int = 0
+    short_step: int = 0  # env steps of a second, shorter transition written beside each n-step one; 0: none
     tau: float = 0.005  # Polyak rate of the targets
     policy_noise: float = 0.2  # target smoothing σ̃
     noise_clip: float = 0.5
