@@ -95,9 +95,29 @@ def test_a_fresh_start_refuses_to_overwrite_a_run_folder(tmp_path):
     assert (tmp_path / CHECKPOINT).read_bytes() == b"a killed run's checkpoint"
 
 
+def test_resume_refuses_other_options_but_may_train_longer(tmp_path):
+    out = tmp_path / "run"
+    train(small(out, episodes=2))
+    short = TD3Config().short_step
+    with pytest.raises(CheckpointError, match="started with --ucb-c 1.0 \\(given 2.0\\), --td3-short-step "
+                                              f"{short} \\(given {short + 1}\\); resume with the options") as err:
+        Trainer(small(out, resume=True, ucb_c=2.0, td3=TD3Config(hidden=(32, 32), short_step=short + 1)))
+    assert "\n" not in str(err.value)
+    Trainer(small(out, episodes=6, resume=True))  # more episodes is what --resume is for
+    started = json.loads((out / "run.json").read_text())
+    del started["td3"]["short_step"]  # a run from before the option: it had none
+    (out / "run.json").write_text(json.dumps(started))
+    with pytest.raises(CheckpointError, match="started with --td3-short-step 0"):
+        Trainer(small(out, resume=True, td3=TD3Config(hidden=(32, 32), short_step=short + 1)))
+    (out / "run.json").write_text("[1, 2")
+    with pytest.raises(CheckpointError, match="run.json: not readable JSON"):
+        Trainer(small(out, resume=True))
+
+
 def test_resume_with_other_network_options_is_a_one_line_error(tmp_path):
     out = tmp_path / "run"
     train(small(out, episodes=2, td3=TD3Config(hidden=(32, 32), critic_layer_norm=False)))
+    (out / "run.json").unlink()  # the networks are the last check, for a folder without its options
     with pytest.raises(CheckpointError, match="do not fit these --td3-... options") as err:
         Trainer(small(out, episodes=4, resume=True))
     assert "\n" not in str(err.value) and "run.json" in str(err.value)
