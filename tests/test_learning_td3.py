@@ -80,8 +80,11 @@ def test_a_short_window_is_written_beside_each_long_one_that_spans_more_steps():
     assert buf.reward.ravel()[:7].tolist() == [1, 3, 2, 6, 4, 8, 8]
     assert buf.next_obs.ravel()[:7].tolist() == [1, 3, 2, 4, 3, 4, 4]  # the short one bootstraps mid-episode
     assert buf.done.ravel()[:7].tolist() == [0, 0, 0, 1, 0, 1, 1]
-    with pytest.raises(InvalidField, match="fewer env steps than n_step"):
-        TD3Config(n_step=5, short_step=5)
+    # a short window as long as the long one adds nothing: --td3-n-step 5 alone is 5-step returns
+    same, alone = (_filled(3, [1.0, 2.0, 4.0, 8.0], terminated=True, short=s).state() for s in (3, 0))
+    assert all(np.array_equal(same[k], alone[k]) for k in alone)
+    with pytest.raises(InvalidField, match="short_step"):
+        TD3Config(short_step=-1)
 
 
 def test_the_critic_bootstraps_with_gamma_to_the_steps_a_transition_spans():

@@ -30,7 +30,7 @@ class NStepWriter:
 
     def __init__(self, buffer: ReplayBuffer, n: int, gamma: float, short: int = 0) -> None:
         require(n >= 1, "n_step", "expected at least 1 env step per transition")
-        require(0 <= short < n, "short_step", "expected 0 (none) or fewer env steps than n_step")
+        require(short >= 0, "short_step", "expected 0 (none) or a positive number of env steps")
         self.buffer, self.n, self.gamma, self.short = buffer, n, gamma, short
         self._window: deque[tuple[np.ndarray, np.ndarray, float]] = deque()
         self._last_obs: np.ndarray | None = None

@@ -42,12 +42,11 @@ class TD3Config:
     actor_lr: float = 3e-4
     critic_lr: float = 3e-4
     gamma: float = 0.99
-    # env steps summed per transition before the critic bootstraps; 5, not 1: without demonstrations
-    # it learned 17 of 18 task-seed runs to >= 0.8 (one-step 15), with them as many as one-step did
-    n_step: int = 5  # env steps summed per transition (n-step returns)
-    # a shorter window written beside each n-step one (0: none), so the critic learns the two targets'
-    # average; tried with n_step 10 on the doors, not the default (docs/learning.md)
-    short_step: int = 0  # env steps of a second, shorter transition written beside each n-step one; 0: none
+    # env steps summed per transition before the critic bootstraps, and a second, shorter window written
+    # beside each one, so the critic learns the average of a 10- and a 5-step target: without
+    # demonstrations it learned 32 of 33 task-seed runs to >= 0.8 (5-step alone 31), with them all 18
+    n_step: int = 10  # env steps summed per transition (n-step returns)
+    short_step: int = 5  # env steps of a second transition written beside each n-step one; 0 or >= n-step: none
     tau: float = 0.005  # Polyak rate of the targets
     policy_noise: float = 0.2  # target smoothing σ̃
     noise_clip: float = 0.5
@@ -67,8 +66,7 @@ class TD3Config:
         require(0.0 < self.tau <= 1.0, "tau", "expected a Polyak rate in (0, 1]")
         require(self.policy_delay >= 1, "policy_delay", "expected at least 1")
         require(self.n_step >= 1, "n_step", "expected at least 1 env step per transition")
-        require(0 <= self.short_step < self.n_step, "short_step",
-                f"expected 0 (none) or fewer env steps than n_step ({self.n_step}); 0 for {self.n_step}-step returns alone")
+        require(self.short_step >= 0, "short_step", "expected 0 (none) or a positive number of env steps")
         require(self.bc_weight >= 0.0, "bc_weight", "expected a non-negative weight")
         require(self.rl_weight > 0.0, "rl_weight", "expected a positive weight")
         require(self.bc_anchor >= 0.0, "bc_anchor", "expected a non-negative weight")
