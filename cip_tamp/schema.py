@@ -147,6 +147,11 @@ def load_yaml(cls: type[T], path: str | Path) -> T:
     return from_dict(cls, data, str(path))
 
 
+def option_name(field: str) -> str:
+    """The command-line option of a config field (``td3_n_step``: ``--td3-n-step``), for parsers and messages."""
+    return "--" + field.replace("_", "-")
+
+
 def to_dict(obj: Any) -> Any:
     """The inverse of :func:`from_dict`: tuples become lists so the result dumps as plain YAML/JSON."""
     if dataclasses.is_dataclass(obj):
@@ -158,4 +163,4 @@ def to_dict(obj: Any) -> Any:
     return obj
 
 
-__all__ = ["InvalidField", "from_dict", "load_yaml", "require", "to_dict"]
+__all__ = ["InvalidField", "from_dict", "load_yaml", "option_name", "require", "to_dict"]

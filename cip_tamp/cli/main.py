@@ -15,7 +15,7 @@ import typing
 
 from cip_tamp import __version__
 from cip_tamp.errors import CipTampError
-from cip_tamp.schema import InvalidField
+from cip_tamp.schema import InvalidField, option_name
 
 # name → (summary, module in cip_tamp.cli with add_arguments(parser) and run(args) -> int)
 COMMANDS: dict[str, tuple[str, str]] = {
@@ -66,7 +66,7 @@ def main(argv: list[str] | None = None) -> int:
         print(f"cip-tamp {args.command}: error: {err}", file=sys.stderr)
         return 2
     except InvalidField as err:  # an option value a config dataclass refused (files name their own fields)
-        print(f"cip-tamp {args.command}: error: --{err.field.replace('_', '-')}: {err.problem}", file=sys.stderr)
+        print(f"cip-tamp {args.command}: error: {option_name(err.field)}: {err.problem}", file=sys.stderr)
         return 2
     except KeyboardInterrupt:
         print(f"cip-tamp {args.command}: interrupted", file=sys.stderr)

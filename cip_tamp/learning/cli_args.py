@@ -13,7 +13,7 @@ import inspect
 import typing
 from typing import Any, TypeVar
 
-from cip_tamp.schema import InvalidField
+from cip_tamp.schema import InvalidField, option_name
 
 T = TypeVar("T")
 
@@ -37,7 +37,7 @@ def add_dataclass_arguments(parser: argparse.ArgumentParser, cls: type, prefix: 
             add_dataclass_arguments(parser, tp, f"{dest}_")
             continue
         default = f.default if f.default is not dataclasses.MISSING else f.default_factory()
-        option = f"--{dest.replace('_', '-')}"
+        option = option_name(dest)
         text = f"{helps.get(f.name, '')} (default: {default})".strip()
         if tp is bool:
             parser.add_argument(option, dest=dest, action=argparse.BooleanOptionalAction, default=default, help=text)

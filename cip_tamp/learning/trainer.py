@@ -36,7 +36,7 @@ from cip_tamp.learning.rewards import RewardConfig
 from cip_tamp.learning.skill_io import save_trained_skill
 from cip_tamp.learning.tasks import ablation, task
 from cip_tamp.learning.td3 import TD3, TD3Config
-from cip_tamp.schema import require, to_dict
+from cip_tamp.schema import option_name, require, to_dict
 
 METRICS = "metrics.csv"
 RUN_JSON = "run.json"  # the TrainArgs, so plots and sweeps know what a folder holds
@@ -46,7 +46,7 @@ EVAL_SEED = 1_000_000_000  # eval scenes: EVAL_SEED + i, the same for every run 
 # options a resumed run may change: how long it goes on, where it is, and how it reports
 RESUMABLE_CHANGES = frozenset({"episodes", "resume", "out", "progress"})
 # options newer than some run folders, with the value that reproduces what those runs did
-BEFORE_OPTION = {"td3.short_step": 0}
+BEFORE_OPTION = {"td3_short_step": 0}
 
 
 @dataclass(frozen=True)
@@ -126,10 +126,10 @@ def _write_csv(path: Path, rows: list[dict]) -> None:
 
 
 def _flatten(options: dict, prefix: str = "") -> dict:
-    """``{"td3": {"n_step": 5}}`` as ``{"td3.n_step": 5}``, so options compare and print one by one."""
+    """``{"td3": {"n_step": 5}}`` as ``{"td3_n_step": 5}`` (the option's dest), so options compare one by one."""
     flat = {}
     for k, v in options.items():
-        flat.update(_flatten(v, f"{prefix}{k}.") if isinstance(v, dict) else {f"{prefix}{k}": v})
+        flat.update(_flatten(v, f"{prefix}{k}_") if isinstance(v, dict) else {f"{prefix}{k}": v})
     return flat
 
 
@@ -173,7 +173,7 @@ class Trainer:
         self.buffer = ReplayBuffer(obs_dim, act_dim, args.buffer_size)
         self.demos_wanted = self.ablation.demos if args.demos < 0 else args.demos
         self.demo = ReplayBuffer(obs_dim, act_dim, max(1, 10 * self.task.horizon * self.demos_wanted))
-        self.writer = NStepWriter(self.buffer, args.td3.n_step, args.td3.gamma, args.td3.short_step)
+        self.writer = self._nstep_writer(self.buffer)
         self.rng = np.random.default_rng(args.seed)
         self.state = RunState()
         self.env: CipEnv | None = None
@@ -182,6 +182,10 @@ class Trainer:
         elif (self.out / CHECKPOINT).exists():  # a fresh start would overwrite that run's checkpoint
             raise CheckpointError(f"{self.out} already holds a run ({CHECKPOINT}); add --resume to continue it, "
                                   "or give another --out")
+
+    def _nstep_writer(self, buffer: ReplayBuffer) -> NStepWriter:
+        td3 = self.args.td3
+        return NStepWriter(buffer, td3.n_step, td3.gamma, td3.short_step)
 
     # ---- checkpoints -----------------------------------------------------------------------------
     def _checkpoint(self) -> None:
@@ -222,7 +226,7 @@ class Trainer:
             raise CheckpointError(f"{path}: not readable JSON; it records the run's options, restore it or "
                                   "train without --resume into another --out") from None
         was = {**BEFORE_OPTION, **_flatten(started)}
-        changed = [f"--{k.replace('.', '-').replace('_', '-')} {was[k]} (given {v})"
+        changed = [f"{option_name(k)} {was[k]} (given {v})"
                    for k, v in _flatten(to_dict(self.args)).items()
                    if k not in RESUMABLE_CHANGES and k in was and was[k] != v]
         if changed:
@@ -267,7 +271,7 @@ class Trainer:
                     break
             if info["success"]:
                 self.state.demos += 1
-                demo_writer = NStepWriter(self.demo, self.args.td3.n_step, self.args.td3.gamma, self.args.td3.short_step)
+                demo_writer = self._nstep_writer(self.demo)
                 for o, a, executed, r, o2, term in steps:
                     self.writer.add(o, executed, r, o2, term)
                     demo_writer.add(o, a, r, o2, term)
