@@ -12,7 +12,7 @@ from __future__ import annotations
 import dataclasses
 import hashlib
 import json
-import struct
+import shutil
 from collections.abc import Mapping
 from dataclasses import dataclass
 from pathlib import Path
@@ -21,9 +21,17 @@ from typing import TYPE_CHECKING, Any
 import yaml
 
 from cip_tamp.atomic import atomic_dir, write_bytes
+from cip_tamp.cip.file_check import (
+    FileLimits,
+    SkillFileError,
+    check_safetensors,
+    read_hashed,
+    read_head,
+    refuse_symlinks,
+    regular_file_size,
+)
 from cip_tamp.cip.interface import InitiationSet, Policy
 from cip_tamp.cip.spec import FileEntry, SkillFiles, SkillSpec
-from cip_tamp.errors import CipTampError
 from cip_tamp.schema import from_dict, load_yaml, to_dict
 
 if TYPE_CHECKING:  # torch is imported only when weights are read or written (planning never needs it)
@@ -32,17 +40,6 @@ if TYPE_CHECKING:  # torch is imported only when weights are read or written (pl
 SKILL_YAML = "skill.yaml"
 POLICY_FILE = "policy.safetensors"
 INITIATION_FILE = "initiation.json"
-
-# What a pickle-based file starts with: pickle protocol 2+ opcode, or the zip archive torch.save writes.
-_PICKLE_MAGIC = (b"\x80", b"PK\x03\x04")
-
-
-class SkillFileError(CipTampError):
-    """A skill folder that is refused: a file missing, a hash or shape mismatch, or a pickle."""
-
-    def __init__(self, path: Path | str, problem: str) -> None:
-        self.path, self.problem = str(path), problem
-        super().__init__(f"{path}: {problem}")
 
 
 @dataclass(frozen=True)
@@ -107,69 +104,83 @@ def save_skill(
     return spec
 
 
-def _read_checked(folder: Path, entry: FileEntry) -> bytes:
+def _checked_policy(folder: Path, entry: FileEntry, limits: FileLimits, keep: bool) -> bytes | None:
+    """Layout (header vs skill.yaml, size) before any hashing; the layout again on the very bytes kept."""
     path = folder / entry.path
-    try:
-        data = path.read_bytes()
-    except FileNotFoundError:
-        raise SkillFileError(path, "file listed in skill.yaml is missing") from None
-    if _sha256(data) != entry.sha256:
-        raise SkillFileError(path, f"SHA-256 {_sha256(data)[:12]}... does not match skill.yaml "
-                                   f"({entry.sha256[:12]}...); the file was changed -- refused")
+    size = regular_file_size(path, limits)
+    check_safetensors(path, read_head(path, size), size, entry.tensors)
+    data = read_hashed(path, size, entry.sha256, keep)
+    if data is not None:
+        check_safetensors(path, data, len(data), entry.tensors)
     return data
 
 
-def _load_weights(path: Path, data: bytes, expected: dict[str, tuple[int, ...]]) -> dict[str, torch.Tensor]:
-    # safetensors: an 8-byte little-endian header length, then a JSON header. Checked first because a
-    # valid header length can itself start with the pickle opcode byte 0x80.
-    header_ok = len(data) >= 9 and 2 <= struct.unpack("<Q", data[:8])[0] <= len(data) - 8 and data[8:9] == b"{"
-    if not header_ok and data.startswith(_PICKLE_MAGIC):
-        raise SkillFileError(path, "is a pickle / torch.save archive, which can run code when loaded -- refused; "
-                                   "save weights with safetensors (save_skill does)")
-    if not header_ok:
-        raise SkillFileError(path, "is not a safetensors file -- refused")
+def _checked_initiation(folder: Path, entry: FileEntry, limits: FileLimits) -> dict[str, Any]:
+    path = folder / entry.path
+    data = read_hashed(path, regular_file_size(path, limits), entry.sha256, keep=True)
+    try:
+        initiation = json.loads(data)
+    except (json.JSONDecodeError, UnicodeDecodeError) as err:
+        raise SkillFileError(path, f"not valid JSON: {err}") from None
+    if not isinstance(initiation, dict):
+        raise SkillFileError(path, f"expected a JSON object, got {type(initiation).__name__}")
+    return initiation
+
+
+def _load_weights(path: Path, data: bytes) -> dict[str, torch.Tensor]:
+    """The tensors of a file :func:`check_safetensors` has passed (so names and shapes are skill.yaml's)."""
     from safetensors import SafetensorError
     from safetensors.torch import load as load_safetensors
     try:
-        tensors = load_safetensors(data)
+        return load_safetensors(data)
     except SafetensorError as err:
         raise SkillFileError(path, f"unreadable safetensors file: {err}") from None
-    missing, extra = sorted(set(expected) - set(tensors)), sorted(set(tensors) - set(expected))
-    if missing or extra:
-        raise SkillFileError(path, f"tensors differ from skill.yaml: missing {missing}, unexpected {extra}")
-    for name, shape in expected.items():
-        if tuple(tensors[name].shape) != shape:
-            raise SkillFileError(path, f"tensor '{name}' has shape {list(tensors[name].shape)}, "
-                                       f"skill.yaml says {list(shape)} -- refused")
-    return tensors
 
 
-def read_spec(folder: Path | str) -> SkillSpec:
+def read_spec(folder: Path | str, limits: FileLimits | None = None) -> SkillSpec:
     """Only ``skill.yaml`` (validated), without reading or checking the other files."""
     folder = Path(folder)
     if not (folder / SKILL_YAML).is_file():
         raise SkillFileError(folder, f"not a skill folder: no {SKILL_YAML} in it (a skill folder holds "
                                      f"{SKILL_YAML}, {POLICY_FILE} and {INITIATION_FILE})")
+    regular_file_size(folder / SKILL_YAML, limits or FileLimits.from_env())
     return load_yaml(SkillSpec, folder / SKILL_YAML)
 
 
-def load_skill(folder: Path | str) -> Skill:
-    """Load and fully verify a skill folder (schema, hashes, tensor shapes, JSON); never unpickles."""
-    folder = Path(folder)
-    spec = read_spec(folder)
-    weights = initiation = None
+def _verified(folder: Path, limits: FileLimits | None, keep: bool) -> tuple[SkillSpec, bytes | None, Any]:
+    limits = limits or FileLimits.from_env()
+    spec = read_spec(folder, limits)
+    policy = initiation = None
     if spec.files.policy is not None:
-        data = _read_checked(folder, spec.files.policy)
-        weights = _load_weights(folder / spec.files.policy.path, data, spec.files.policy.tensors)
+        policy = _checked_policy(folder, spec.files.policy, limits, keep)
     if spec.files.initiation is not None:
-        path = folder / spec.files.initiation.path
-        try:
-            initiation = json.loads(_read_checked(folder, spec.files.initiation))
-        except (json.JSONDecodeError, UnicodeDecodeError) as err:
-            raise SkillFileError(path, f"not valid JSON: {err}") from None
-        if not isinstance(initiation, dict):
-            raise SkillFileError(path, f"expected a JSON object, got {type(initiation).__name__}")
+        initiation = _checked_initiation(folder, spec.files.initiation, limits)
+    return spec, policy, initiation
+
+
+def verify_skill(folder: Path | str, limits: FileLimits | None = None) -> SkillSpec:
+    """Every check :func:`load_skill` makes, but the weights are only streamed through the hash, never
+    held in memory (``skills validate`` and ``register`` of a large policy stay small)."""
+    return _verified(Path(folder), limits, keep=False)[0]
+
+
+def load_skill(folder: Path | str, limits: FileLimits | None = None) -> Skill:
+    """Load and fully verify a skill folder (schema, sizes, hashes, tensor shapes, JSON); never unpickles.
+
+    ``limits`` caps each file's size (default: :meth:`FileLimits.from_env`)."""
+    folder = Path(folder)
+    spec, policy, initiation = _verified(folder, limits, keep=True)
+    weights = None if policy is None else _load_weights(folder / spec.files.policy.path, policy)
     return Skill(spec, weights, initiation, folder)
+
+
+def copy_skill_files(source: Path, dest: Path, spec: SkillSpec) -> None:
+    """Copy exactly ``skill.yaml`` and the files it lists from ``source`` (a folder without symlinks)
+    into ``dest``; nothing else in the folder -- notes, caches, a stray 2 GB file -- comes along."""
+    refuse_symlinks(source)
+    listed = [entry.path for entry in (spec.files.policy, spec.files.initiation) if entry is not None]
+    for name in (SKILL_YAML, *listed):
+        shutil.copyfile(source / name, dest / name, follow_symlinks=False)
 
 
 def spec_from_dict(data: Mapping[str, Any], source: str = "<skill>") -> SkillSpec:
