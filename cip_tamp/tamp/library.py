@@ -2,25 +2,62 @@
 
 Why skills are held as :class:`~cip_tamp.cip.interface.CIP` objects and not as paths: a user-written
 skill (a scripted push) lives only in Python and is registered the same way as one loaded from disk.
-:meth:`SkillLibrary.install` copies a verified skill folder into the library folder atomically, so the
-folder only ever holds skills that loaded cleanly.
+:meth:`SkillLibrary.install` copies a verified skill (``skill.yaml`` and the files it lists, no symlinks)
+into the library folder atomically, so the folder only ever holds skills that loaded cleanly.
 """
 
 from __future__ import annotations
 
-import shutil
+import dataclasses
 from collections.abc import Iterator
 from pathlib import Path
 
 from cip_tamp.atomic import atomic_dir
+from cip_tamp.cip.file_check import FileLimits
 from cip_tamp.cip.interface import CIP
-from cip_tamp.cip.skill_file import SKILL_YAML, Skill, SkillFileError, load_skill
+from cip_tamp.cip.skill_file import (
+    SKILL_YAML,
+    Skill,
+    SkillFileError,
+    copy_skill_files,
+    load_skill,
+    read_spec,
+    verify_skill,
+)
 from cip_tamp.errors import CipTampError, UnknownNameError
 from cip_tamp.paths import data_dir
 
 
 class DuplicateSkillError(CipTampError):
-    """A skill name that is already registered (pass ``replace=True`` to swap it)."""
+    """A skill name already taken, in this library or in its folder; the message says how to swap it."""
+
+    def __init__(self, name: str, situation: str, remedy: str = "pass replace=True to swap it") -> None:
+        self.name, self.situation = name, situation
+        super().__init__(f"skill '{name}' {situation}; {remedy}")
+
+    def with_remedy(self, remedy: str) -> DuplicateSkillError:
+        """The same refusal in the caller's words (the CLI's option is ``--replace``)."""
+        return DuplicateSkillError(self.name, self.situation, remedy)
+
+
+def _check_replaceable(target: Path, name: str) -> None:
+    """Only a folder holding skill ``name`` itself may be replaced: ``skills/paper/`` is a sub-library
+    of four skills, and a skill that happens to be called ``paper`` must not delete it."""
+    if target.is_symlink() or not target.is_dir():
+        why = "a symlink" if target.is_symlink() else "not a folder"
+    elif not (target / SKILL_YAML).is_file():
+        why = f"no {SKILL_YAML} in it"
+    else:
+        try:
+            found = read_spec(target).name
+        except CipTampError as err:
+            why = f"its {SKILL_YAML} is unreadable: {err}"
+        else:
+            if found == name:
+                return
+            why = f"its {SKILL_YAML} is skill '{found}'"
+    raise CipTampError(f"{target} exists and is not the skill '{name}' ({why}); only a skill folder of the "
+                       f"same skill is ever replaced -- refused; rename the skill or move that folder away")
 
 
 class SkillLibrary:
@@ -38,7 +75,8 @@ class SkillLibrary:
         folder = Path(folder) if folder is not None else data_dir("skills")
         if folder.exists() and not folder.is_dir():
             raise SkillFileError(folder, "not a folder of skills")
-        paths = sorted(p.parent for p in folder.glob(f"*/{SKILL_YAML}")) if folder.is_dir() else []
+        # ``.name.*.tmp`` folders are installs in progress (atomic_dir); they are whole only once renamed.
+        paths = sorted(p.parent for p in folder.glob(f"[!.]*/{SKILL_YAML}")) if folder.is_dir() else []
         return cls([load_skill(p) for p in paths], folder)
 
     def register(self, skill: CIP | Path | str, replace: bool = False) -> CIP:
@@ -49,22 +87,32 @@ class SkillLibrary:
             raise TypeError(f"{type(skill).__name__} is not a CIP (needs spec, policy, initiation, success)")
         name = skill.spec.name
         if name in self._skills and not replace:
-            raise DuplicateSkillError(f"skill '{name}' is already registered; pass replace=True to swap it")
+            raise DuplicateSkillError(name, "is already registered")
         self._skills[name] = skill
         return skill
 
-    def install(self, path: Path | str, replace: bool = False) -> Skill:
-        """Verify the skill folder at ``path``, copy it into :attr:`folder` and register it."""
+    def install(self, path: Path | str, replace: bool = False, limits: FileLimits | None = None) -> Skill:
+        """Verify the skill folder at ``path``, copy ``skill.yaml`` and its listed files into :attr:`folder`
+        and register it. The copy is verified again before it is renamed into place; two installs of one
+        name race safely (the loser gets a :class:`DuplicateSkillError`)."""
         if self.folder is None:
             raise CipTampError("this library has no folder to install into; create it with SkillLibrary.load()")
-        skill = load_skill(path)
-        name = skill.spec.name
+        source, limits = Path(path), limits or FileLimits.from_env()
+        spec = verify_skill(source, limits)
+        name, target = spec.name, self.folder / spec.name
         if name in self._skills and not replace:
-            raise DuplicateSkillError(f"skill '{name}' is already registered; pass replace=True to swap it")
-        with atomic_dir(self.folder / name, overwrite=replace) as tmp:
-            shutil.copytree(path, tmp, dirs_exist_ok=True)
-        installed = load_skill(self.folder / name)
-        return self.register(installed, replace=True)
+            raise DuplicateSkillError(name, "is already registered")
+        if target.exists() or target.is_symlink():
+            _check_replaceable(target, name)
+            if not replace:
+                raise DuplicateSkillError(name, f"already exists in {self.folder}")
+        try:
+            with atomic_dir(target, overwrite=replace, check_existing=lambda p: _check_replaceable(p, name)) as tmp:
+                copy_skill_files(source, tmp, spec)
+                skill = load_skill(tmp, limits)
+        except FileExistsError:
+            raise DuplicateSkillError(name, f"was just registered in {self.folder} by another register") from None
+        return self.register(dataclasses.replace(skill, root=target), replace=True)
 
     def get(self, name: str) -> CIP:
         if name not in self._skills:
