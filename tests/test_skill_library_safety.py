@@ -91,6 +91,14 @@ def test_a_skill_name_cannot_escape_the_library(tmp_path):
     assert not (tmp_path / "escaped").exists() and not (tmp_path / "skills").exists()
 
 
+def test_loading_a_library_skips_an_install_in_progress(tmp_path):
+    library = tmp_path / "skills"
+    write_skill(library, open_door())
+    half = write_skill(tmp_path / "other", spec("push_door", "door")).rename(library / ".push_door.x1y2.tmp")
+    (half / "policy.safetensors").unlink()  # still being filled by a register in another process
+    assert SkillLibrary.load(library).names() == ["open_door"]
+
+
 # --- register copies exactly the listed files, no symlinks, nothing over the size cap ----------------
 
 

@@ -48,10 +48,14 @@ class FileLimits:
         raw = os.environ.get(MAX_FILE_ENV)
         if raw is None:
             return cls()
-        if not raw.strip().isdigit() or int(raw) < 1:
+        try:
+            mb = int(raw)
+        except ValueError:
+            mb = 0
+        if mb < 1:
             raise CipTampError(f"{MAX_FILE_ENV}={raw!r}: expected a whole number of MiB >= 1 (the cap on one "
                                f"skill file's size; default {DEFAULT_MAX_FILE_MB})")
-        return cls(int(raw))
+        return cls(mb)
 
 
 def regular_file_size(path: Path, limits: FileLimits) -> int:
@@ -103,7 +107,7 @@ def read_head(path: Path, size: int) -> bytes:
     with open(path, "rb") as f:
         prefix = f.read(8)
         length = struct.unpack("<Q", prefix)[0] if len(prefix) == 8 else 0
-        return prefix + f.read(min(length, size - 8, _MAX_HEADER))
+        return prefix + f.read(max(0, min(length, size - 8, _MAX_HEADER)))
 
 
 def check_safetensors(path: Path, head: bytes, size: int, expected: dict[str, tuple[int, ...]]) -> None:
