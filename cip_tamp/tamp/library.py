@@ -40,6 +40,15 @@ class DuplicateSkillError(CipTampError):
         return DuplicateSkillError(self.name, self.situation, remedy)
 
 
+class NotThatSkillError(CipTampError):
+    """The library folder already has an entry of the skill's name that is not that skill: kept, and refused."""
+
+    def __init__(self, target: Path, name: str, why: str) -> None:
+        self.target, self.name, self.why = target, name, why
+        super().__init__(f"{target} exists and is not the skill '{name}' ({why}); only a skill folder of the "
+                         f"same skill is ever replaced -- refused; rename the skill or move that folder away")
+
+
 def _check_replaceable(target: Path, name: str) -> None:
     """Only a folder holding skill ``name`` itself may be replaced: ``skills/paper/`` is a sub-library
     of four skills, and a skill that happens to be called ``paper`` must not delete it."""
@@ -56,8 +65,7 @@ def _check_replaceable(target: Path, name: str) -> None:
             if found == name:
                 return
             why = f"its {SKILL_YAML} is skill '{found}'"
-    raise CipTampError(f"{target} exists and is not the skill '{name}' ({why}); only a skill folder of the "
-                       f"same skill is ever replaced -- refused; rename the skill or move that folder away")
+    raise NotThatSkillError(target, name, why)
 
 
 class SkillLibrary:
