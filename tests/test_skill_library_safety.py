@@ -215,7 +215,8 @@ def test_racing_registers_of_one_skill_one_wins_the_other_gets_one_line(tmp_path
 # --- files and folders honour the umask -------------------------------------------------------------
 
 
-@pytest.mark.parametrize(("umask", "file_mode", "dir_mode"), [(0o022, 0o644, 0o755), (0o077, 0o600, 0o700)])
+@pytest.mark.parametrize(("umask", "file_mode", "dir_mode"), [
+    pytest.param(0o022, 0o644, 0o755, id="umask022"), pytest.param(0o077, 0o600, 0o700, id="umask077")])
 def test_written_files_and_folders_honour_the_umask(tmp_path, umask, file_mode, dir_mode):
     old = os.umask(umask)
     try:

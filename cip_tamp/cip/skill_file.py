@@ -3,7 +3,8 @@
 Why this shape: YAML a person can read and diff, weights in safetensors (a header and raw tensor bytes,
 nothing executable) and JSON data -- no pickles anywhere, so loading a skill someone sent you cannot run
 their code. Every file is listed in ``skill.yaml`` with its SHA-256, and weights with every tensor's
-shape; loading checks all of it and refuses on the first mismatch with a one-line :class:`SkillFileError`.
+shape; loading checks all of it and refuses on the first mismatch with a one-line :class:`SkillFileError`
+(sizes, symlinks and the weights' header before any byte is hashed: :mod:`cip_tamp.cip.file_check`).
 Saving is atomic: the folder is written beside the target and renamed into place.
 """
 
