@@ -90,11 +90,13 @@ def atomic_dir(path: Path, overwrite: bool = False,
             shutil.rmtree(tmp)
 
 
-def _replace_dir(tmp: Path, path: Path, overwrite: bool, check_existing: Callable[[Path], None] | None) -> None:
+def _replace_dir(tmp: Path, path: Path, overwrite: bool,
+                 check_existing: Callable[[Path], None] | None) -> None:
     old = None
     if path.exists() or path.is_symlink():
         if not overwrite:
-            raise FileExistsError(f"{path} was created by another writer meanwhile; pass overwrite=True to replace it")
+            raise FileExistsError(f"{path} was created by another writer meanwhile; "
+                                  f"pass overwrite=True to replace it")
         if check_existing is not None:
             check_existing(path)
         old = Path(tempfile.mkdtemp(dir=path.parent, prefix=f".{path.name}.", suffix=".old"))

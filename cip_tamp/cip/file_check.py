@@ -39,7 +39,7 @@ class SkillFileError(CipTampError):
 
 @dataclass(frozen=True)
 class FileLimits:
-    """How large one skill file may be; set ``CIP_TAMP_MAX_SKILL_FILE_MB`` (whole MiB) to change it."""
+    """How large one skill file may be; ``CIP_TAMP_MAX_SKILL_FILE_MB`` (whole MiB) changes it."""
 
     max_file_mb: int = DEFAULT_MAX_FILE_MB
 
@@ -70,9 +70,9 @@ def regular_file_size(path: Path, limits: FileLimits) -> int:
     if not stat.S_ISREG(info.st_mode):
         raise SkillFileError(path, "is not a regular file -- refused")
     if info.st_size > limits.max_file_mb << 20:
-        raise SkillFileError(path, f"is {info.st_size / 2**20:.0f} MiB, over the {limits.max_file_mb} MiB cap on "
-                                   f"a skill file -- refused before reading it; if it is genuine, raise the cap "
-                                   f"with {MAX_FILE_ENV}=N")
+        raise SkillFileError(path, f"is {info.st_size / 2**20:.0f} MiB, over the {limits.max_file_mb} MiB "
+                                   f"cap on a skill file -- refused before reading it; if it is genuine, "
+                                   f"raise the cap with {MAX_FILE_ENV}=N")
     return info.st_size
 
 
@@ -137,8 +137,8 @@ def check_safetensors(path: Path, head: bytes, size: int, expected: dict[str, tu
             raise SkillFileError(path, "tensor data offsets leave a gap or overlap -- refused")
         end = stop
     if size != 8 + length + end:
-        raise SkillFileError(path, f"is {size} bytes, but the {len(expected)} tensors skill.yaml lists (with the "
-                                   f"header's dtypes) make a {8 + length + end} bytes file -- refused")
+        raise SkillFileError(path, f"is {size} bytes, but the {len(expected)} tensors skill.yaml lists (with "
+                                   f"the header's dtypes) make a {8 + length + end} bytes file -- refused")
 
 
 def _tensor_span(path: Path, name: str, info: object, shape: tuple[int, ...]) -> tuple[int, int]:
@@ -147,10 +147,12 @@ def _tensor_span(path: Path, name: str, info: object, shape: tuple[int, ...]) ->
         raise SkillFileError(path, f"tensor '{name}': no known dtype in the safetensors header -- refused")
     found = info.get("shape")
     if not isinstance(found, list) or tuple(found) != shape:
-        raise SkillFileError(path, f"tensor '{name}' has shape {found}, skill.yaml says {list(shape)} -- refused")
+        raise SkillFileError(path, f"tensor '{name}' has shape {found}, skill.yaml says {list(shape)} "
+                                   f"-- refused")
     offsets = info.get("data_offsets")
     nbytes = math.prod(shape) * _DTYPE_BYTES[info["dtype"]]
     if not (isinstance(offsets, list) and len(offsets) == 2 and all(isinstance(o, int) for o in offsets)
             and offsets[1] - offsets[0] == nbytes):
-        raise SkillFileError(path, f"tensor '{name}': data_offsets {offsets} do not hold {nbytes} bytes -- refused")
+        raise SkillFileError(path, f"tensor '{name}': data_offsets {offsets} do not hold {nbytes} bytes "
+                                   f"-- refused")
     return offsets[0], offsets[1]

@@ -1,4 +1,4 @@
-"""``cip-tamp skills list [--json] | show NAME | validate PATH | register PATH``: the skill library on disk."""
+"""``cip-tamp skills list [--json] | show NAME | validate PATH | register PATH``: the library on disk."""
 
 from __future__ import annotations
 
@@ -14,7 +14,8 @@ from cip_tamp.tamp import DuplicateSkillError, SkillLibrary
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument("--skills", type=Path, help="skill library folder (default: the data folder's skills/)")
+    parser.add_argument("--skills", type=Path,
+                        help="skill library folder (default: the data folder's skills/)")
     sub = parser.add_subparsers(dest="action", metavar="ACTION", required=True)
     listing = sub.add_parser("list", help="one line per registered skill")
     listing.add_argument("--json", action="store_true", help="print one JSON array of the skills instead")
@@ -25,7 +26,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                                                "lists into the library (symlinks and files over "
                                                "CIP_TAMP_MAX_SKILL_FILE_MB, default 512, are refused)")
     register.add_argument("path", type=Path)
-    register.add_argument("--replace", action="store_true", help="replace a registered skill of the same name")
+    register.add_argument("--replace", action="store_true",
+                          help="replace a registered skill of the same name")
 
 
 def _summary(spec: SkillSpec) -> str:

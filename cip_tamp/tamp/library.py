@@ -9,6 +9,7 @@ into the library folder atomically, so the folder only ever holds skills that lo
 from __future__ import annotations
 
 import dataclasses
+import functools
 from collections.abc import Iterator
 from pathlib import Path
 
@@ -41,7 +42,7 @@ class DuplicateSkillError(CipTampError):
 
 
 class NotThatSkillError(CipTampError):
-    """The library folder already has an entry of the skill's name that is not that skill: kept, and refused."""
+    """The library folder has an entry of the skill's name that is not that skill (it is kept)."""
 
     def __init__(self, target: Path, name: str, why: str) -> None:
         self.target, self.name, self.why = target, name, why
@@ -100,9 +101,9 @@ class SkillLibrary:
         return skill
 
     def install(self, path: Path | str, replace: bool = False, limits: FileLimits | None = None) -> Skill:
-        """Verify the skill folder at ``path``, copy ``skill.yaml`` and its listed files into :attr:`folder`
-        and register it. The copy is verified again before it is renamed into place; two installs of one
-        name race safely (the loser gets a :class:`DuplicateSkillError`)."""
+        """Verify the skill folder at ``path``, copy ``skill.yaml`` and its listed files into
+        :attr:`folder` and register it. The copy is verified again before it is renamed into place;
+        two installs of one name race safely (the loser gets a :class:`DuplicateSkillError`)."""
         if self.folder is None:
             raise CipTampError("this library has no folder to install into; create it with SkillLibrary.load()")
         source, limits = Path(path), limits or FileLimits.from_env()
@@ -115,11 +116,13 @@ class SkillLibrary:
             if not replace:
                 raise DuplicateSkillError(name, f"already exists in {self.folder}")
         try:
-            with atomic_dir(target, overwrite=replace, check_existing=lambda p: _check_replaceable(p, name)) as tmp:
+            keep_others = functools.partial(_check_replaceable, name=name)  # runs under the folder's lock
+            with atomic_dir(target, overwrite=replace, check_existing=keep_others) as tmp:
                 copy_skill_files(source, tmp, spec)
                 skill = load_skill(tmp, limits)
         except FileExistsError:
-            raise DuplicateSkillError(name, f"was just registered in {self.folder} by another register") from None
+            raise DuplicateSkillError(name, f"was just registered in {self.folder} by another register") \
+                from None
         return self.register(dataclasses.replace(skill, root=target), replace=True)
 
     def get(self, name: str) -> CIP:
