@@ -1,4 +1,5 @@
-"""A small PDDL reader for formulas: s-expressions with positions, then typed formula trees.
+"""PDDL formulas: typed formula trees read from s-expressions (:mod:`cip_tamp.sexpr`), and the one fold
+over them that name checks, the planner's translation, evaluation and reachability parameterise.
 
 Why our own and not only unified-planning's reader: skill files, goals and problem files are user
 input, and a mistake must be reported as one line that says *where* ("column 12: expected ')'") and
@@ -8,77 +9,13 @@ unified-planning expressions and evaluates them for reachability.
 
 from __future__ import annotations
 
-import re
+import itertools
+from abc import ABC, abstractmethod
+from collections.abc import Callable, Iterable, Iterator, Mapping
 from dataclasses import dataclass
+from typing import Generic, TypeVar
 
-from cip_tamp.errors import CipTampError
-
-_TOKEN = re.compile(r"\s+|;[^\n]*|\(|\)|[^\s();]+")
-
-
-class PddlSyntaxError(CipTampError):
-    """Text that is not the PDDL we expected; the message gives the line and column."""
-
-    def __init__(self, text: str, pos: int, problem: str) -> None:
-        line = text.count("\n", 0, pos) + 1
-        col = pos - (text.rfind("\n", 0, pos) + 1) + 1
-        where = f"line {line}, column {col}" if "\n" in text else f"column {col}"
-        self.pos, self.problem = pos, problem
-        super().__init__(f"malformed PDDL at {where} of {_excerpt(text)!r}: {problem}")
-
-
-def _excerpt(text: str, limit: int = 60) -> str:
-    flat = " ".join(text.split())
-    return flat if len(flat) <= limit else flat[: limit - 3] + "..."
-
-
-@dataclass(frozen=True)
-class Sym:
-    text: str
-    pos: int
-
-
-@dataclass(frozen=True)
-class SList:
-    items: tuple[SExpr, ...]
-    pos: int
-
-
-SExpr = Sym | SList
-
-
-def read_sexpr(text: str) -> SExpr:
-    """Exactly one parenthesised s-expression (symbols lower-cased: PDDL is case-insensitive)."""
-    stack: list[tuple[int, list[SExpr]]] = []
-    result: SExpr | None = None
-    for match in _TOKEN.finditer(text):
-        token, pos = match.group(), match.start()
-        if token[0].isspace() or token[0] == ";":
-            continue
-        if result is not None:
-            raise PddlSyntaxError(text, pos, f"unexpected {token!r} after the end of the expression")
-        if token == "(":
-            stack.append((pos, []))
-            continue
-        if not stack and token != ")":
-            raise PddlSyntaxError(text, pos, f"expected '(' before {token!r}")
-        if token == ")":
-            if not stack:
-                raise PddlSyntaxError(text, pos, "unbalanced ')'")
-            start, items = stack.pop()
-            node: SExpr = SList(tuple(items), start)
-        else:
-            node = Sym(token.lower(), pos)
-        if stack:
-            stack[-1][1].append(node)
-        else:
-            result = node
-    if stack:
-        raise PddlSyntaxError(text, stack[-1][0], "this '(' is never closed")
-    if result is None:
-        raise PddlSyntaxError(text, len(text), "empty; expected an expression like '(open drawer1)'")
-    return result
-
+from cip_tamp.sexpr import PddlSyntaxError, SExpr, SList, Sym, read_sexpr
 
 # --- formulas --------------------------------------------------------------------------------------
 
@@ -220,33 +157,138 @@ def formula_from_sexpr(text: str, node: SExpr) -> Formula:
     return _formula(text, node)
 
 
-def atoms(formula: Formula) -> list[Atom]:
-    """Every atom in ``formula``, in order (for name checks)."""
-    if isinstance(formula, Atom):
-        return [formula]
-    if isinstance(formula, Not):
-        return atoms(formula.arg)
-    if isinstance(formula, (And, Or)):
-        return [a for f in formula.args for a in atoms(f)]
-    if isinstance(formula, Imply):
-        return atoms(formula.left) + atoms(formula.right)
-    return atoms(formula.body)
+# --- one walk over formulas ------------------------------------------------------------------------
+
+T = TypeVar("T")
+Env = TypeVar("Env")
+Binding = Mapping[str, str]  # variable name (without ``?``) → object name
+ROOT_TYPE = "object"
+
+
+class FormulaFold(ABC, Generic[T, Env]):
+    """The one walk over a formula tree, bottom-up: a subclass says what an atom is worth in ``env`` and
+    how connectives and quantifiers combine the values of the parts.
+
+    Why one: checking names, translating for the planner, evaluating in a state and relaxed reachability
+    each walked the tree by hand, and the copies drifted (one quantified over a type's own objects only).
+    """
+
+    def __call__(self, formula: Formula, env: Env) -> T:
+        if isinstance(formula, Atom):
+            return self.atom(formula, env)
+        if isinstance(formula, Not):
+            return self.negate(self(formula.arg, env))
+        if isinstance(formula, (And, Or)):
+            parts = [self(f, env) for f in formula.args]
+            return self.conjoin(parts) if isinstance(formula, And) else self.disjoin(parts)
+        if isinstance(formula, Imply):
+            return self.imply(self(formula.left, env), self(formula.right, env))
+        return self.quantify(formula, env, lambda inner: self(formula.body, inner))
+
+    @abstractmethod
+    def atom(self, atom: Atom, env: Env) -> T: ...
+
+    @abstractmethod
+    def negate(self, value: T) -> T: ...
+
+    @abstractmethod
+    def conjoin(self, values: list[T]) -> T: ...
+
+    @abstractmethod
+    def disjoin(self, values: list[T]) -> T: ...
+
+    def imply(self, left: T, right: T) -> T:
+        return self.disjoin([self.negate(left), right])
+
+    @abstractmethod
+    def quantify(self, formula: Quantified, env: Env, body: Callable[[Env], T]) -> T:
+        """``body(inner_env)`` folds the quantifier's body in an environment the subclass extends."""
+
+
+def supertypes(types: Mapping[str, str], type_name: str) -> list[str]:
+    """``type_name`` and its parents up to ``object``; ``types`` maps each type to its parent."""
+    chain = [type_name]
+    while chain[-1] != ROOT_TYPE:
+        chain.append(types[chain[-1]])
+    return chain
+
+
+def assignments(variables: Iterable[tuple[str, str]], objects: Mapping[str, str],
+                types: Mapping[str, str]) -> Iterator[dict[str, str]]:
+    """Every binding of the typed ``variables`` to ``objects`` (name → type): as in PDDL, a variable of
+    type T ranges over the objects of T and of every subtype of T."""
+    variables = tuple(variables)
+    ranges = [[o for o, t in objects.items() if type_name in supertypes(types, t)] for _, type_name in variables]
+    for values in itertools.product(*ranges):
+        yield dict(zip((name for name, _ in variables), values))
+
+
+def instantiate(atom: Atom, binding: Binding) -> tuple[str, ...]:
+    """The fact ``atom`` names under ``binding``: ``(open ?o)`` with ``o=door1`` → ``("open", "door1")``."""
+    return (atom.predicate, *(binding[a[1:]] if a.startswith("?") else a for a in atom.args))
+
+
+class OverObjects(FormulaFold[T, Binding]):
+    """A fold in a closed world of typed objects: ``forall`` and ``exists`` are the conjunction and the
+    disjunction of the body over every :func:`assignments` of their variables."""
+
+    def __init__(self, objects: Mapping[str, str], types: Mapping[str, str]) -> None:
+        self.objects, self.types = objects, types
+
+    def quantify(self, formula: Quantified, env: Binding, body: Callable[[Binding], T]) -> T:
+        values = [body({**env, **b}) for b in assignments(formula.variables, self.objects, self.types)]
+        return self.conjoin(values) if formula.kind == "forall" else self.disjoin(values)
+
+
+class _Ground(OverObjects[Formula]):
+    def atom(self, atom: Atom, env: Binding) -> Formula:
+        predicate, *args = instantiate(atom, env)
+        return Atom(predicate, tuple(args), atom.pos)
+
+    def negate(self, value: Formula) -> Formula:
+        return Not(value)
+
+    def conjoin(self, values: list[Formula]) -> Formula:
+        return And(tuple(part for v in values for part in (v.args if isinstance(v, And) else (v,))))
+
+    def disjoin(self, values: list[Formula]) -> Formula:
+        return Or(tuple(values))
+
+    def imply(self, left: Formula, right: Formula) -> Formula:
+        return Imply(left, right)
+
+
+def ground_formula(formula: Formula, objects: Mapping[str, str], types: Mapping[str, str],
+                   binding: Binding | None = None) -> Formula:
+    """``formula`` without variables or quantifiers (each expanded over the objects), nested ``and``s
+    flattened: a top-level ``And``'s arguments are the formula's conjuncts."""
+    return _Ground(objects, types)(formula, dict(binding or {}))
+
+
+class _FreeVariables(FormulaFold[frozenset[str], None]):
+    def atom(self, atom: Atom, env: None) -> frozenset[str]:
+        return frozenset(a[1:] for a in atom.args if a.startswith("?"))
+
+    def negate(self, value: frozenset[str]) -> frozenset[str]:
+        return value
+
+    def conjoin(self, values: list[frozenset[str]]) -> frozenset[str]:
+        return frozenset().union(*values)
+
+    disjoin = conjoin
+
+    def quantify(self, formula: Quantified, env: None, body: Callable[[None], frozenset[str]]) -> frozenset[str]:
+        return body(None) - {v for v, _ in formula.variables}
 
 
 def free_variables(formula: Formula) -> set[str]:
     """Variables (without ``?``) not bound by a quantifier inside ``formula``."""
-    if isinstance(formula, Atom):
-        return {a[1:] for a in formula.args if a.startswith("?")}
-    if isinstance(formula, Not):
-        return free_variables(formula.arg)
-    if isinstance(formula, (And, Or)):
-        return set().union(*(free_variables(f) for f in formula.args))
-    if isinstance(formula, Imply):
-        return free_variables(formula.left) | free_variables(formula.right)
-    return free_variables(formula.body) - {v for v, _ in formula.variables}
+    return set(_FreeVariables()(formula, None))
 
 
 __all__ = [
-    "And", "Atom", "Formula", "Imply", "Not", "Or", "PddlSyntaxError", "Quantified", "SExpr", "SList", "Sym",
-    "atoms", "formula_from_sexpr", "free_variables", "parse_atom", "parse_formula", "read_sexpr", "typed_list",
+    "ROOT_TYPE", "And", "Atom", "Binding", "Formula", "FormulaFold", "Imply", "Not", "Or", "OverObjects",
+    "PddlSyntaxError", "Quantified", "SExpr", "SList", "Sym", "assignments", "formula_from_sexpr",
+    "free_variables", "ground_formula", "instantiate", "parse_atom", "parse_formula", "read_sexpr",
+    "supertypes", "typed_list",
 ]

@@ -27,7 +27,7 @@ from cip_tamp.tamp import (
 )
 from cip_tamp.tamp.compile import TypeMismatchError, build_problem
 from cip_tamp.tamp.domain import available_planning_domains
-from cip_tamp.tamp.grounding import GroundingError
+from cip_tamp.tamp.grounding import GroundingError, evaluate
 from cip_tamp.tamp.scene_view import SceneView
 
 DOOR_OPEN = math.radians(105)
@@ -105,6 +105,19 @@ def test_quantified_goal_over_a_generated_scene(kitchen, library):
     assert sorted(done) == ["open_door door0", "open_door door1", "open_drawer drawer0", "open_drawer drawer1",
                             "open_drawer drawer3"]
     assert done.index("open_door door1") < done.index("open_drawer drawer3")
+
+
+@pytest.mark.parametrize("variable", ["?x - articulated", "?x - object", "?x"])
+def test_quantifiers_range_over_the_objects_of_every_subtype(kitchen, variable):
+    """``articulated`` covers doors and drawers (and ``object`` everything), as the planner reads it:
+    the executor's final goal check must not call a goal reached that is not."""
+    some_open = parse_goal(f"(exists ({variable}) (open ?x))")
+    all_open = parse_goal(f"(forall ({variable}) (open ?x))")
+    nothing_open, door_open = ground(kitchen, world()), ground(kitchen, world(door=DOOR_OPEN))
+    assert not evaluate(some_open, nothing_open) and evaluate(some_open, door_open)
+    assert not evaluate(all_open, nothing_open) and not evaluate(all_open, door_open)
+    assert evaluate(all_open, ground(kitchen, world(door=DOOR_OPEN, drawer=0.25)))
+    assert evaluate(parse_goal(f"(exists ({variable}) (and (open ?x) (not (open drawer1))))"), door_open)
 
 
 def test_build_problem_is_inspectable(kitchen, library):

@@ -9,7 +9,7 @@ inspect the problem.
 
 from __future__ import annotations
 
-from collections.abc import Iterable, Mapping
+from collections.abc import Callable, Iterable, Mapping
 
 import unified_planning.model as upm
 from unified_planning.shortcuts import (
@@ -32,11 +32,8 @@ from unified_planning.shortcuts import (
 
 from cip_tamp.cip.interface import CIP
 from cip_tamp.errors import UnknownNameError
-from cip_tamp.pddl import And as FAnd
-from cip_tamp.pddl import Atom, Formula, Imply, Quantified
-from cip_tamp.pddl import Not as FNot
-from cip_tamp.pddl import Or as FOr
-from cip_tamp.tamp.domain import ROOT_TYPE, PlanningDomain, PlanningDomainError
+from cip_tamp.pddl import ROOT_TYPE, Atom, Formula, FormulaFold, Quantified
+from cip_tamp.tamp.domain import PlanningDomain, PlanningDomainError
 from cip_tamp.tamp.grounding import GroundedState
 
 get_environment().credits_stream = None  # unified-planning would print a banner on stdout
@@ -46,36 +43,46 @@ class TypeMismatchError(PlanningDomainError):
     """An object or variable of the wrong type in a predicate."""
 
 
+class _Check(FormulaFold[None, Mapping[str, str]]):
+    """Names and types of one formula; the environment maps bound variables (without ``?``) to types."""
+
+    def __init__(self, domain: PlanningDomain, objects: Mapping[str, str], where: str) -> None:
+        self.domain, self.objects, self.where = domain, objects, where
+
+    def atom(self, atom: Atom, env: Mapping[str, str]) -> None:
+        self.domain.check_predicate(atom.predicate, len(atom.args))
+        for arg, (param, param_type) in zip(atom.args, self.domain.predicates[atom.predicate]):
+            if arg.startswith("?"):
+                if arg[1:] not in env:
+                    raise UnknownNameError(f"variable in {self.where}", arg, [f"?{v}" for v in env])
+                arg_type = env[arg[1:]]
+            elif arg in self.objects:
+                arg_type = self.objects[arg]
+            else:
+                raise UnknownNameError(f"object in {self.where}", arg, list(self.objects))
+            if not self.domain.is_a(arg_type, param_type):
+                raise TypeMismatchError(self.where, f"in {atom}: '{arg}' is a {arg_type}, but ?{param} of "
+                                                    f"'{atom.predicate}' must be a {param_type}")
+
+    def negate(self, value: None) -> None:
+        return None
+
+    def conjoin(self, values: list[None]) -> None:
+        return None
+
+    disjoin = conjoin
+
+    def quantify(self, formula: Quantified, env: Mapping[str, str], body: Callable[[Mapping[str, str]], None]) -> None:
+        for _, type_name in formula.variables:
+            self.domain.check_type(type_name)
+        body({**env, **dict(formula.variables)})
+
+
 def check_formula(formula: Formula, domain: PlanningDomain, objects: Mapping[str, str],
                   variables: Mapping[str, str], where: str) -> None:
     """Every predicate known with its arity, every argument a bound variable or a known object of the
     right type. ``variables`` maps names without ``?`` to types; ``where`` names the source."""
-    if isinstance(formula, Atom):
-        domain.check_predicate(formula.predicate, len(formula.args))
-        for arg, (param, param_type) in zip(formula.args, domain.predicates[formula.predicate]):
-            if arg.startswith("?"):
-                if arg[1:] not in variables:
-                    raise UnknownNameError(f"variable in {where}", arg, [f"?{v}" for v in variables])
-                arg_type = variables[arg[1:]]
-            elif arg in objects:
-                arg_type = objects[arg]
-            else:
-                raise UnknownNameError(f"object in {where}", arg, list(objects))
-            if not domain.is_a(arg_type, param_type):
-                raise TypeMismatchError(where, f"in {formula}: '{arg}' is a {arg_type}, but ?{param} of "
-                                               f"'{formula.predicate}' must be a {param_type}")
-    elif isinstance(formula, FNot):
-        check_formula(formula.arg, domain, objects, variables, where)
-    elif isinstance(formula, (FAnd, FOr)):
-        for part in formula.args:
-            check_formula(part, domain, objects, variables, where)
-    elif isinstance(formula, Imply):
-        check_formula(formula.left, domain, objects, variables, where)
-        check_formula(formula.right, domain, objects, variables, where)
-    else:
-        for _, type_name in formula.variables:
-            domain.check_type(type_name)
-        check_formula(formula.body, domain, objects, {**variables, **dict(formula.variables)}, where)
+    _Check(domain, objects, where)(formula, variables)
 
 
 def check_skill(skill: CIP, domain: PlanningDomain) -> None:
@@ -92,7 +99,10 @@ def check_skill(skill: CIP, domain: PlanningDomain) -> None:
                                          "only lists; a skill may change joint predicates only")
 
 
-class _Compiler:
+UpEnv = Mapping[str, upm.FNode | upm.Parameter | upm.Variable]
+
+
+class _Compiler(FormulaFold[upm.FNode, UpEnv]):
     """Holds the UP types, fluents and objects of one problem while formulas are translated."""
 
     def __init__(self, domain: PlanningDomain, objects: Mapping[str, str]) -> None:
@@ -113,34 +123,37 @@ class _Compiler:
             self.types[name] = UserType(name, None if parent == ROOT_TYPE else self._type(parent))
         return self.types[name]
 
-    def expr(self, formula: Formula, env: Mapping[str, upm.FNode | upm.Parameter | upm.Variable]) -> upm.FNode:
-        if isinstance(formula, Atom):
-            args = [env[a[1:]] if a.startswith("?") else self.objects[a] for a in formula.args]
-            return self.fluents[formula.predicate](*args)
-        if isinstance(formula, FNot):
-            return Not(self.expr(formula.arg, env))
-        if isinstance(formula, (FAnd, FOr)):
-            parts = [self.expr(f, env) for f in formula.args]
-            if not parts:
-                return TRUE() if isinstance(formula, FAnd) else Not(TRUE())
-            return And(*parts) if isinstance(formula, FAnd) else Or(*parts)
-        if isinstance(formula, Imply):
-            return Implies(self.expr(formula.left, env), self.expr(formula.right, env))
-        assert isinstance(formula, Quantified)
+    def atom(self, atom: Atom, env: UpEnv) -> upm.FNode:
+        args = [env[a[1:]] if a.startswith("?") else self.objects[a] for a in atom.args]
+        return self.fluents[atom.predicate](*args)
+
+    def negate(self, value: upm.FNode) -> upm.FNode:
+        return Not(value)
+
+    def conjoin(self, values: list[upm.FNode]) -> upm.FNode:
+        return And(*values) if values else TRUE()
+
+    def disjoin(self, values: list[upm.FNode]) -> upm.FNode:
+        return Or(*values) if values else Not(TRUE())
+
+    def imply(self, left: upm.FNode, right: upm.FNode) -> upm.FNode:
+        return Implies(left, right)
+
+    def quantify(self, formula: Quantified, env: UpEnv, body: Callable[[UpEnv], upm.FNode]) -> upm.FNode:
         variables = [Variable(name, self._type(t)) for name, t in formula.variables]
-        body = self.expr(formula.body, {**env, **{v.name: v for v in variables}})
-        return (Forall if formula.kind == "forall" else Exists)(body, *variables)
+        inner = body({**env, **{v.name: v for v in variables}})
+        return (Forall if formula.kind == "forall" else Exists)(inner, *variables)
 
     def action(self, skill: CIP) -> InstantaneousAction:
         spec = skill.spec.pddl
         action = InstantaneousAction(skill.spec.name, **{p: self._type(t) for p, t in spec.parameters.items()})
         env = {p: action.parameter(p) for p in spec.parameters}
         for formula in spec.preconditions:
-            action.add_precondition(self.expr(formula, env))
+            action.add_precondition(self(formula, env))
         for atom in spec.delete_atoms:
-            action.add_effect(self.expr(atom, env), False)
+            action.add_effect(self(atom, env), False)
         for atom in spec.add_atoms:
-            action.add_effect(self.expr(atom, env), True)
+            action.add_effect(self(atom, env), True)
         return action
 
 
@@ -155,5 +168,5 @@ def build_problem(domain: PlanningDomain, skills: Iterable[CIP], state: Grounded
     problem.add_actions([compiler.action(s) for s in skills])
     for pred, *args in state.facts:
         problem.set_initial_value(compiler.fluents[pred](*(compiler.objects[a] for a in args)), True)
-    problem.add_goal(compiler.expr(goal, {}))
+    problem.add_goal(compiler(goal, {}))
     return problem

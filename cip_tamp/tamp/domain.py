@@ -16,10 +16,9 @@ import yaml
 from cip_tamp.cip.conditions import JointFraction
 from cip_tamp.errors import CipTampError, ConfigError, UnknownNameError
 from cip_tamp.paths import data_dir
-from cip_tamp.pddl import PddlSyntaxError, SExpr, SList, Sym, read_sexpr, typed_list
+from cip_tamp.pddl import ROOT_TYPE, supertypes, typed_list
 from cip_tamp.schema import from_dict, require
-
-ROOT_TYPE = "object"
+from cip_tamp.sexpr import PddlSyntaxError, SExpr, SList, Sym, read_sexpr
 
 
 @dataclass(frozen=True)
@@ -44,15 +43,8 @@ class PlanningDomain:
     tests: dict[str, PredicateTest]
     source: str = ""
 
-    def ancestors(self, type_name: str) -> list[str]:
-        """``type_name`` and its parents up to ``object``."""
-        chain = [type_name]
-        while chain[-1] != ROOT_TYPE:
-            chain.append(self.types[chain[-1]])
-        return chain
-
     def is_a(self, type_name: str, parent: str) -> bool:
-        return parent in self.ancestors(type_name)
+        return parent in supertypes(self.types, type_name)
 
     def check_type(self, type_name: str) -> None:
         if type_name != ROOT_TYPE and type_name not in self.types:

@@ -9,7 +9,8 @@ from __future__ import annotations
 from pathlib import Path
 
 from cip_tamp.errors import CipTampError
-from cip_tamp.pddl import Formula, PddlSyntaxError, SList, Sym, formula_from_sexpr, parse_formula, read_sexpr
+from cip_tamp.pddl import Formula, formula_from_sexpr, parse_formula
+from cip_tamp.sexpr import PddlSyntaxError, SList, Sym, read_sexpr
 
 
 class GoalError(CipTampError):

@@ -14,7 +14,7 @@ from typing import Protocol
 
 from cip_tamp.cip.conditions import travel_fraction
 from cip_tamp.errors import CipTampError, UnknownNameError
-from cip_tamp.pddl import And, Atom, Formula, Imply, Not, Or, Quantified
+from cip_tamp.pddl import Atom, Binding, Formula, OverObjects, instantiate
 from cip_tamp.tamp.domain import PlanningDomain
 
 Fact = tuple[str, ...]  # ("open", "door1"), ("blocks", "door1", "drawer1")
@@ -82,10 +82,12 @@ class GroundingError(CipTampError):
 
 @dataclass(frozen=True)
 class GroundedState:
-    """Objects with their types and the facts true now (everything else is false: closed world)."""
+    """Objects with their types and the facts true now (everything else is false: closed world), with
+    the domain's type hierarchy (type → parent) that quantifiers over the objects range by."""
 
     objects: dict[str, str]
     facts: frozenset[Fact]
+    types: Mapping[str, str]
 
     def holds(self, *fact: str) -> bool:
         return tuple(fact) in self.facts
@@ -120,32 +122,32 @@ def ground(domain: PlanningDomain, world: WorldView) -> GroundedState:
             if not domain.is_a(objects[arg], param_type):
                 raise GroundingError(f"{_show(fact)}: '{arg}' is a {objects[arg]}, not a {param_type}")
         facts.add(tuple(fact))
-    return GroundedState(objects, frozenset(facts))
+    return GroundedState(objects, frozenset(facts), domain.types)
 
 
 def _show(fact: Fact) -> str:
     return f"({' '.join(fact)})"
 
 
-def evaluate(formula: Formula, state: GroundedState, binding: Mapping[str, str] | None = None) -> bool:
+class _Holds(OverObjects[bool]):
+    def __init__(self, state: GroundedState) -> None:
+        super().__init__(state.objects, state.types)
+        self.facts = state.facts
+
+    def atom(self, atom: Atom, env: Binding) -> bool:
+        return instantiate(atom, env) in self.facts
+
+    def negate(self, value: bool) -> bool:
+        return not value
+
+    def conjoin(self, values: list[bool]) -> bool:
+        return all(values)
+
+    def disjoin(self, values: list[bool]) -> bool:
+        return any(values)
+
+
+def evaluate(formula: Formula, state: GroundedState, binding: Binding | None = None) -> bool:
     """Does a (goal or precondition) formula hold in ``state``? Variables are bound by ``binding``
-    (names without ``?``) or by a quantifier over the objects of its type (closed world)."""
-    binding = dict(binding or {})
-
-    def value(arg: str) -> str:
-        return binding[arg[1:]] if arg.startswith("?") else arg
-
-    if isinstance(formula, Atom):
-        return state.holds(formula.predicate, *(value(a) for a in formula.args))
-    if isinstance(formula, Not):
-        return not evaluate(formula.arg, state, binding)
-    if isinstance(formula, And):
-        return all(evaluate(f, state, binding) for f in formula.args)
-    if isinstance(formula, Or):
-        return any(evaluate(f, state, binding) for f in formula.args)
-    if isinstance(formula, Imply):
-        return not evaluate(formula.left, state, binding) or evaluate(formula.right, state, binding)
-    (name, type_), *rest = formula.variables
-    inner = formula.body if not rest else Quantified(formula.kind, tuple(rest), formula.body)
-    results = (evaluate(inner, state, {**binding, name: obj}) for obj, t in state.objects.items() if t == type_)
-    return all(results) if formula.kind == "forall" else any(results)
+    (names without ``?``) or by a quantifier over the objects of its type and its subtypes (closed world)."""
+    return _Holds(state)(formula, dict(binding or {}))
