@@ -13,6 +13,7 @@ from pathlib import Path
 
 from cip_tamp.cli.goal_args import add_goal_arguments, resolve_goal
 from cip_tamp.tamp.executor import ExecutorConfig
+from cip_tamp.tamp.report import StepReport
 
 
 def add_run_arguments(parser: argparse.ArgumentParser, out: str, seed: int = 0) -> None:
@@ -29,8 +30,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--record", action="store_true", help="write DIR/run.gif of the execution")
 
 
-def _print_step(step) -> None:
-    status = "ok" if step.success else f"FAILED at {step.phase}: {step.failure_reason}"
+def _print_step(step: StepReport) -> None:
+    status = "ok" if step.success else f"FAILED at {step.failure_text()}"
     tries = len(step.attempts)
     print(f"  {step.action:<28} {status}  ({tries} grasp{'s' * (tries != 1)}, plan {step.planning_s:.1f} s, "
           f"execute {step.execution_s:.1f} s)", file=sys.stderr, flush=True)

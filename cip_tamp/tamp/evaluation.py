@@ -17,6 +17,7 @@ from tqdm import tqdm
 
 from cip_tamp.errors import CipTampError
 from cip_tamp.ray_cluster import start_ray
+from cip_tamp.tamp.report import run_failure
 from cip_tamp.tamp.session import RunRequest, execute_goal
 
 
@@ -25,10 +26,7 @@ def _one(request: RunRequest) -> dict[str, Any]:
         report = execute_goal(request)
     except CipTampError as err:
         return {"seed": request.seed, "success": False, "reason": f"error: {err}", "contacts": 0, "wall_s": 0.0}
-    failed = next((s for s in report.steps if not s.effects_hold), None)
-    reason = "" if report.success else (f"{failed.action}: {failed.phase}/{failed.failure_reason}" if failed
-                                        else report.failure)
-    return {"seed": request.seed, "success": report.success, "reason": reason,
+    return {"seed": request.seed, "success": report.success, "reason": run_failure(report),
             "contacts": len(report.unexpected_contacts), "wall_s": report.wall_time_s}
 
 

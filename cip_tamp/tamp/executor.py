@@ -40,14 +40,14 @@ from cip_tamp.motion import (
     time_path,
 )
 from cip_tamp.motion.execute import ExecutionReport, execute, execute_head, open_gripper
-from cip_tamp.pddl import And, Formula, Not
+from cip_tamp.pddl import Formula, Not, ground_formula
 from cip_tamp.perception import PerceptionError
 from cip_tamp.schema import require
 from cip_tamp.tamp.domain import PlanningDomain
 from cip_tamp.tamp.grounding import GroundedState, evaluate, ground
 from cip_tamp.tamp.library import SkillLibrary
 from cip_tamp.tamp.planner import Plan, PlanningError, PlanStep, plan_task
-from cip_tamp.tamp.report import PHASES, Attempt, RunReport, StepReport
+from cip_tamp.tamp.report import Attempt, RunReport, StepReport, run_failure
 from cip_tamp.tamp.scene_view import SceneView
 from cip_tamp.world import World
 
@@ -265,6 +265,20 @@ class Executor:
         return sorted(ranked, key=lambda c: -c.score), search.rejected
 
     def execute_step(self, step: PlanStep, seed: int) -> StepReport:
+        """The step's grasps tried (:meth:`_try_grasps`), then the world re-grounded: the step succeeded
+        only if its effects hold -- β can hold while the part springs back on release, or a skill's β
+        may be weaker than the effect its PDDL action claims."""
+        report = self._try_grasps(step, seed)
+        report.conclude()
+        if report.success:
+            missing = self._effects_missing(step)
+            report.effects_hold = not missing
+            if missing:
+                verb = "does" if len(missing) == 1 else "do"
+                report.effects_failed(f"re-grounded after the step, {' and '.join(missing)} {verb} not hold")
+        return report
+
+    def _try_grasps(self, step: PlanStep, seed: int) -> StepReport:
         """Up to ``max_grasps`` grasps tried with the hand; each re-perceives the part first (a failed
         attempt may have moved it), so a fallback grasp is planned to where the handle is now. A grasp
         with no head plan is skipped without counting (the arm has not moved), up to ``max_candidates``."""
@@ -301,28 +315,19 @@ class Executor:
             if attempt.reason != "no_head_plan":
                 executed += 1
                 self._go_home(seed + k)  # a safe start for the next grasp: heads plan well from home
-        if not report.attempts:
-            return report
-        last = report.attempts[-1]
-        report.success = last.success
-        report.grasp = {"index": last.grasp, "score": last.score}
-        if report.success:
-            report.phase = "done"
-        else:  # the furthest any grasp got, and why the last one stopped
-            report.phase = max((a.phase for a in report.attempts), key=PHASES.index)
-            report.failure_reason, report.detail = last.reason, last.detail
         return report
 
     # ---- whole runs ------------------------------------------------------------------------------
     def _state(self) -> GroundedState:
         return ground(self.domain, SceneView.from_world(self.world))
 
-    def _effects_hold(self, step: PlanStep) -> bool:
-        """Re-ground from the world: are the step's add effects true now (and its deletes false)?"""
+    def _effects_missing(self, step: PlanStep) -> list[str]:
+        """Re-ground from the world: the step's effects (adds true, deletes false) that do not hold now."""
         spec = self.library.get(step.skill).spec.pddl
         state = self._state()
-        effects = And((*spec.add_atoms, *(Not(a) for a in spec.delete_atoms)))
-        return evaluate(effects, state, step.binding)
+        effects = (*spec.add_atoms, *(Not(a) for a in spec.delete_atoms))
+        return [str(ground_formula(e, state.objects, state.types, step.binding))
+                for e in effects if not evaluate(e, state, step.binding)]
 
     def _away_from_home(self, tolerance: float = 0.05) -> bool:
         home = np.asarray(self.world.robot.spec.home, dtype=float)
@@ -370,6 +375,20 @@ class Executor:
         move = time_parameterize(np.stack([q, q_free]), slow, np.asarray(limits.acceleration or limits.velocity))
         self._record([execute(self.loop, move, "recover", settle=0.1)])
 
+    def _replan(self, goal: Formula, report: RunReport) -> Plan | None:
+        """A new plan from the re-grounded world after a failed step; None when no replan is left or
+        none is found (why is kept in the report)."""
+        if report.replans >= self.config.max_replans:
+            return None
+        report.replans += 1
+        try:
+            plan = self.plan(goal)
+        except PlanningError as err:
+            report.replan_error = str(err)
+            return None
+        report.plan += [f"(replan) {s}" for s in plan.steps]
+        return plan
+
     def run(self, goal_text: str, goal: Formula, on_step: Callable[[StepReport], None] | None = None) -> RunReport:
         """Plan ``goal`` from the grounded world and execute it; ``on_step`` sees each step's report."""
         t0, sim0 = time.perf_counter(), self.world.time
@@ -377,32 +396,24 @@ class Executor:
         plan = self.plan(goal)  # a goal no skill reaches raises here: nothing has moved yet
         report.plan = [str(s) for s in plan.steps]
         report.task_planning_s = plan.grounding_s + plan.planning_s
-        queue, k = list(plan.steps), 0
+        queue, k, stopped = list(plan.steps), 0, False
         while queue:
             step = queue.pop(0)
             step_report = self.execute_step(step, self.seed + 100 * k)
             k += 1
-            step_report.effects_hold = step_report.success and self._effects_hold(step)
             report.steps.append(step_report)
             if on_step is not None:
                 on_step(step_report)
-            if step_report.effects_hold:
+            if step_report.success:
                 continue
-            if report.replans >= self.config.max_replans:
-                report.failure = f"step '{step}' failed ({step_report.failure_reason or 'effects do not hold'})"
+            plan = self._replan(goal, report)
+            if plan is None:
+                stopped = True
                 break
-            report.replans += 1
-            try:
-                plan = self.plan(goal)
-            except PlanningError as err:
-                report.failure = f"replanning after '{step}' failed: {err}"
-                break
-            report.plan += [f"(replan) {s}" for s in plan.steps]
             queue = list(plan.steps)
         self._go_home(self.seed)
-        report.success = not report.failure and evaluate(goal, self._state())
-        if not report.success and not report.failure:
-            report.failure = "the goal does not hold after the plan ran"
+        report.success = not stopped and evaluate(goal, self._state())
+        report.failure = run_failure(report)
         report.unexpected_contacts = self._touches
         report.wall_time_s = time.perf_counter() - t0
         report.sim_time_s = self.world.time - sim0

@@ -36,9 +36,10 @@ class Attempt:
 @dataclass
 class StepReport:
     action: str  # e.g. "open_door door1"
-    phase: str = "initiation"
-    success: bool = False
-    failure_reason: str = ""
+    phase: str = "initiation"  # where the attempt that ended the step stopped ("done": its effects hold)
+    furthest_phase: str = "initiation"  # the furthest any of its attempts got
+    success: bool = False  # the effects hold, re-grounded from the world after the step
+    failure_reason: str = ""  # why the attempt that ended the step stopped (with phase)
     detail: str = ""
     grasp: dict[str, Any] | None = None  # the attempt that ended the step
     candidates: int = 0  # reachable grasps perceived
@@ -46,6 +47,32 @@ class StepReport:
     effects_hold: bool = False
     planning_s: float = 0.0
     execution_s: float = 0.0
+
+    def conclude(self) -> None:
+        """The step's outcome from its attempts: phase and reason of the last one (it ended the step;
+        pairing another attempt's phase with it told a story no attempt lived), the furthest apart."""
+        if not self.attempts:
+            return
+        last = self.attempts[-1]
+        self.success = last.success
+        self.grasp = {"index": last.grasp, "score": last.score}
+        self.phase = "done" if last.success else last.phase
+        self.furthest_phase = max((a.phase for a in self.attempts), key=PHASES.index)
+        if self.success:
+            self.furthest_phase = "done"
+        else:
+            self.failure_reason, self.detail = last.reason, last.detail
+
+    def effects_failed(self, detail: str) -> None:
+        """β held and the tail ran, but re-grounding the world does not show the step's effects."""
+        self.success, self.effects_hold = False, False
+        self.phase = self.furthest_phase = "tail"
+        self.failure_reason, self.detail = "effects_not_held", detail
+
+    def failure_text(self) -> str:
+        """Where and why the step stopped: ``head: no_head_plan (furthest: policy)``."""
+        furthest = f" (furthest: {self.furthest_phase})" if self.furthest_phase != self.phase else ""
+        return f"{self.phase}: {self.failure_reason}{furthest}"
 
 
 @dataclass
@@ -55,8 +82,9 @@ class RunReport:
     plan: list[str] = field(default_factory=list)
     steps: list[StepReport] = field(default_factory=list)
     replans: int = 0
+    replan_error: str = ""  # why replanning after a failed step found no plan
     success: bool = False
-    failure: str = ""
+    failure: str = ""  # run_failure(): the step that finally failed and why
     unexpected_contacts: list[str] = field(default_factory=list)  # arm–scene touches in free-space motions
     task_planning_s: float = 0.0
     wall_time_s: float = 0.0
@@ -70,3 +98,16 @@ class RunReport:
         path.parent.mkdir(parents=True, exist_ok=True)
         write_bytes(path, (json.dumps(self.to_dict(), indent=2) + "\n").encode())
         return path
+
+
+def run_failure(report: RunReport) -> str:
+    """Why a run failed, in one line ('' if it succeeded). A run stops on a failed step (no replan left,
+    or replanning found no plan), so a failed last step is the one that finally failed -- an earlier
+    failure a replan redid is not; with every step done, the goal itself did not hold at the end."""
+    if report.success:
+        return ""
+    last = report.steps[-1] if report.steps else None
+    if last is None or last.success:
+        return "the goal does not hold after the plan ran"
+    replan = f"; replanning found no plan: {report.replan_error}" if report.replan_error else ""
+    return f"{last.action} failed at {last.failure_text()}{replan}"
