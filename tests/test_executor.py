@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import importlib.util
 import json
 import subprocess
@@ -12,10 +13,14 @@ import numpy as np
 import pytest
 import yaml
 
+from cip_tamp.cip.conditions import JointFraction
 from cip_tamp.cip.scripted import HandleFollower, ScriptedSkill
+from cip_tamp.cip.spec import PddlAction
+from cip_tamp.cli.run import _print_step
 from cip_tamp.scene import load_domain
 from cip_tamp.tamp import SkillLibrary, load_planning_domain, parse_goal
 from cip_tamp.tamp.executor import Executor, ExecutorConfig
+from cip_tamp.tamp.session import RunRequest, execute_goal
 from cip_tamp.world import World
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -42,6 +47,28 @@ def test_registered_scripted_skill_opens_the_drawer(tmp_path, frame):
     assert report.unexpected_contacts == []
     saved = (tmp_path / "report.json").read_text()
     assert '"success": true' in saved and '"plan"' in saved and '"wall_time_s"' in saved
+
+
+@pytest.mark.slow
+def test_a_step_whose_effects_do_not_hold_is_reported_failed_not_ok(tmp_path, capsys):
+    """This skill's β (0.3 of the drawer's travel) is weaker than the (open ?o) it claims (0.8): π stops
+    at β, the tail runs, and re-grounding shows the drawer not open -- the step must not be 'ok'."""
+    drawer = _example("scripted_skill").scripted_open_drawer()
+    spec = dataclasses.replace(
+        drawer.spec, name="pull_drawer_weak", success=dataclasses.replace(drawer.spec.success, joint=JointFraction(0.3)),
+        pddl=PddlAction(parameters={"o": "drawer"}, precondition=("(not (open ?o))",), add=("(open ?o)",),
+                        delete=("(closed ?o)",)))
+    request = RunRequest("drawer", "(open drawer1)", parse_goal("(open drawer1)"), out=tmp_path,
+                         config=ExecutorConfig(max_replans=0))
+    report = execute_goal(request, _print_step, SkillLibrary([ScriptedSkill(spec, drawer.policy)]))
+    (line,) = [line for line in capsys.readouterr().err.splitlines() if "pull_drawer_weak drawer1" in line]
+    assert "FAILED at tail: effects_not_held" in line and " ok " not in line
+    saved = json.loads((tmp_path / "report.json").read_text())
+    (step,) = saved["steps"]
+    assert step["attempts"][-1]["success"]  # β held when π stopped
+    assert not step["success"] and not step["effects_hold"] and "(open drawer1) does not hold" in step["detail"]
+    assert not saved["success"] and saved["failure"] == "pull_drawer_weak drawer1 failed at tail: effects_not_held"
+    assert report.failure == saved["failure"]
 
 
 @pytest.mark.slow
