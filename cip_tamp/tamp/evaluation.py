@@ -30,19 +30,39 @@ def _one(request: RunRequest) -> dict[str, Any]:
             "contacts": len(report.unexpected_contacts), "wall_s": report.wall_time_s}
 
 
+def _locally(requests: list[RunRequest], bar: tqdm) -> list[dict[str, Any]]:
+    rows = []
+    for request in requests:
+        rows.append(_one(request))
+        bar.update()
+    return rows
+
+
+def _on_ray(requests: list[RunRequest], address: str | None, bar: tqdm) -> list[dict[str, Any]]:
+    """The scenes on Ray, ``bar`` moved on as each scene's result arrives (not all at the end)."""
+    import ray
+
+    start_ray(address, ignore_reinit_error=True)
+    remote = ray.remote(_one)
+    pending = [remote.remote(r) for r in requests]
+    index = {ref: k for k, ref in enumerate(pending)}
+    rows: list[dict[str, Any]] = [{} for _ in requests]
+    while pending:
+        done, pending = ray.wait(pending, num_returns=1)
+        for ref in done:
+            rows[index[ref]] = ray.get(ref)
+            bar.update()
+    return rows
+
+
 def evaluate(request: RunRequest, scenes: int, ray_address: str | None = None, use_ray: bool = False,
              progress: bool = True) -> dict[str, Any]:
     """Run ``request`` on ``scenes`` consecutive scene seeds; returns the summary figures."""
     requests = [dataclasses.replace(request, seed=request.seed + k, out=None, record=False, gui=False)
                 for k in range(scenes)]
-    if use_ray:
-        import ray
-
-        start_ray(ray_address, ignore_reinit_error=True)
-        remote = ray.remote(_one)
-        rows = ray.get([remote.remote(r) for r in requests])
-    else:
-        rows = [_one(r) for r in tqdm(requests, desc="scenes", unit="scene", disable=not progress)]
+    # mininterval 0: a scene takes seconds, and each finished one is worth showing
+    with tqdm(total=scenes, desc="scenes", unit="scene", mininterval=0, disable=not progress) as bar:
+        rows = _on_ray(requests, ray_address, bar) if use_ray else _locally(requests, bar)
     wins = sum(r["success"] for r in rows)
     return {
         "domain": request.domain, "goal": request.goal_text, "first_seed": request.seed, "scenes": scenes,
