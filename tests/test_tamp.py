@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+from pathlib import Path
 
 import pytest
 from skill_fixtures import open_door, open_drawer, spec, write_kitchen_skills
@@ -26,7 +27,7 @@ from cip_tamp.tamp import (
     read_problem_file,
 )
 from cip_tamp.tamp.compile import TypeMismatchError, build_problem
-from cip_tamp.tamp.domain import available_planning_domains
+from cip_tamp.tamp.domain import PlanningDomainError, available_planning_domains
 from cip_tamp.tamp.grounding import GroundingError, evaluate
 from cip_tamp.tamp.scene_view import SceneView
 
@@ -224,6 +225,26 @@ def test_a_wrong_domain_folder_is_named(tmp_path, pddl, tests, message):
     assert "\n" not in str(err.value)
     with pytest.raises(UnknownNameError, match="unknown domain 'kitchn'.*Did you mean 'kitchen'"):
         load_planning_domain("kitchn")
+
+
+@pytest.mark.parametrize(("line", "cut", "where", "quoted"), [
+    (8, "articulated)", "line 8, column 5", "(open ?o - articulated"),
+    (10, "articulated))", "line 7, column 3", "(:predicates"),  # the ')' left closes (blocks ...) only
+    (6, "articulated)", "line 6, column 3", "(:types door drawer - articulated"),
+])
+def test_an_unclosed_form_in_a_domain_file_is_named_by_its_own_line(tmp_path, line, cut, where, quoted):
+    """Not the '(define' on line 4 whatever ')' is missing, and not line 1 (a comment) quoted."""
+    kitchen_folder = Path(__file__).parents[1] / "domains" / "kitchen"
+    lines = (kitchen_folder / "domain.pddl").read_text().splitlines()
+    lines[line - 1] = lines[line - 1].replace(cut, cut[:-1], 1)
+    (tmp_path / "domain.pddl").write_text("\n".join(lines) + "\n")
+    (tmp_path / "predicates.yaml").write_text((kitchen_folder / "predicates.yaml").read_text())
+    with pytest.raises(PlanningDomainError) as err:
+        load_planning_domain(tmp_path)
+    message = str(err.value)
+    assert f"malformed PDDL at {where} of '{quoted}" in message and message.endswith("this '(' is never closed")
+    assert "Kitchen" not in message  # line 1, a comment
+    assert "\n" not in message
 
 
 def test_task_profile(tmp_path):
