@@ -154,5 +154,5 @@ def test_killed_run_resumes_to_the_same_numbers(tmp_path):
 
 
 def test_train_args_validate_the_schedule():
-    with pytest.raises(ValueError, match="multiple of checkpoint_every"):
+    with pytest.raises(ValueError, match="multiple of --checkpoint-every"):
         dataclasses.replace(small(Path("x")), eval_every=3)

@@ -9,6 +9,7 @@ re-running the same command after an interruption only does what is left. Result
 from __future__ import annotations
 
 import csv
+import dataclasses
 import io
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -35,8 +36,9 @@ class SweepArgs:
     ablations: tuple[str, ...] = tuple(ABLATIONS)  # ablation names
     seeds: int = 3  # seeds 0..n-1 per task × ablation
     episodes: int = 50  # training episodes per run
-    eval_every: int = 10
+    eval_every: int = 10  # episodes between evaluations
     eval_episodes: int = 10  # deterministic evaluation episodes per evaluation
+    checkpoint_every: int = TrainArgs.checkpoint_every  # episodes between checkpoints (eval_every is a multiple)
     out: str = "runs/sweep"  # one folder per run, plus summary.csv and curves.png
     address: str = ""  # Ray cluster address ('auto', 'ray://host:10001'); empty: a local Ray
     parallel: int = 1  # runs at once on a local Ray (this machine: 1, its 2 cores are shared)
@@ -49,7 +51,17 @@ class SweepArgs:
             task(t)
         for a in self.ablations:
             ablation(a)
-        require(self.seeds >= 1 and self.episodes >= 1 and self.parallel >= 1, "seeds", "expected at least 1")
+        for name in ("seeds", "parallel"):
+            require(getattr(self, name) >= 1, name, "expected at least 1")
+        self.run_args(self.tasks[0], self.ablations[0], 0)  # train's checks of the options it passes on
+
+    def run_args(self, task_name: str, ablation_name: str, seed: int) -> TrainArgs:
+        """The ``train`` options of one run: the sweep's own, train's defaults for the rest; the fields
+        have the same names, so an error names the sweep option that was given."""
+        return TrainArgs(task=task_name, ablation=ablation_name, episodes=self.episodes, seed=seed,
+                         out=str(run_folder(self, task_name, ablation_name, seed)), eval_every=self.eval_every,
+                         eval_episodes=self.eval_episodes, checkpoint_every=self.checkpoint_every, progress=False,
+                         action_frame=self.action_frame, grasp_start_shaping=self.grasp_start_shaping, td3=self.td3)
 
 
 def run_folder(args: SweepArgs, task_name: str, ablation_name: str, seed: int) -> Path:
@@ -72,11 +84,7 @@ def plan(args: SweepArgs) -> list[TrainArgs]:
             for seed in range(args.seeds):
                 folder = run_folder(args, t, a, seed)
                 if not finished(folder, args.episodes):
-                    todo.append(TrainArgs(task=t, ablation=a, episodes=args.episodes, seed=seed, out=str(folder),
-                                          eval_every=args.eval_every, eval_episodes=args.eval_episodes,
-                                          resume=(folder / CHECKPOINT).exists(), progress=False,
-                                          action_frame=args.action_frame,
-                                          grasp_start_shaping=args.grasp_start_shaping, td3=args.td3))
+                    todo.append(dataclasses.replace(args.run_args(t, a, seed), resume=(folder / CHECKPOINT).exists()))
     return todo
 
 

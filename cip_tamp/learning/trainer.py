@@ -89,7 +89,7 @@ class TrainArgs:
         require(self.demos >= -1, "demos", "expected -1 (the ablation's count) or a count")
         require(self.ucb_c >= 0.0, "ucb_c", "expected a non-negative exploration weight")
         require(self.eval_every % self.checkpoint_every == 0, "eval_every",
-                f"expected a multiple of checkpoint_every ({self.checkpoint_every})")
+                f"expected a multiple of {option_name('checkpoint_every')} ({self.checkpoint_every})")
 
     @property
     def reward(self) -> RewardConfig:
