@@ -2,7 +2,9 @@
 
 Why resumable by folder: every run lives in ``<out>/<task>-<ablation>-<seed>``; a finished run (its
 ``metrics.csv`` reached the episode budget) is skipped, a started one resumes from its checkpoint, so
-re-running the same command after an interruption only does what is left. Results are aggregated into
+re-running the same command after an interruption only does what is left -- and only the same command:
+a run on disk that was started with other options (its ``run.json``) is refused, as ``train --resume``
+refuses it. Results are aggregated into
 ``summary.csv`` (mean ± standard error over seeds) and the Fig.-3 plot.
 """
 
@@ -21,11 +23,12 @@ from cip_tamp.action_config import ActionFrame
 from cip_tamp.atomic import write_bytes
 from cip_tamp.learning.checkpoint import CHECKPOINT
 from cip_tamp.learning.plot import load_curves, plot_curves
+from cip_tamp.learning.run_record import RUN_JSON, refuse_other_options
 from cip_tamp.learning.tasks import ABLATIONS, ablation, task
 from cip_tamp.learning.td3 import TD3Config
 from cip_tamp.learning.trainer import METRICS, TrainArgs, train
 from cip_tamp.ray_cluster import start_ray
-from cip_tamp.schema import require
+from cip_tamp.schema import require, to_dict
 
 
 @dataclass(frozen=True)
@@ -77,14 +80,20 @@ def finished(folder: Path, episodes: int) -> bool:
 
 
 def plan(args: SweepArgs) -> list[TrainArgs]:
-    """The runs still to do, resuming the started ones; the finished ones are left out."""
+    """The runs still to do, resuming the started ones; the finished ones are left out. A run on disk
+    is reused only if it was started with these options (refused before anything runs otherwise)."""
     todo = []
     for t in args.tasks:
         for a in args.ablations:
             for seed in range(args.seeds):
-                folder = run_folder(args, t, a, seed)
-                if not finished(folder, args.episodes):
-                    todo.append(dataclasses.replace(args.run_args(t, a, seed), resume=(folder / CHECKPOINT).exists()))
+                run = args.run_args(t, a, seed)
+                folder, done = Path(run.out), finished(Path(run.out), args.episodes)
+                started = (folder / CHECKPOINT).exists()
+                if done or started:
+                    refuse_other_options(folder, to_dict(run), "rerun the sweep with the options it was started "
+                                         f"with ({folder / RUN_JSON}), or give another --out")
+                if not done:
+                    todo.append(dataclasses.replace(run, resume=started))
     return todo
 
 

@@ -33,20 +33,16 @@ from cip_tamp.learning.head import StartMode
 from cip_tamp.learning.nstep import NStepWriter
 from cip_tamp.learning.replay import ReplayBuffer
 from cip_tamp.learning.rewards import RewardConfig
+from cip_tamp.learning.run_record import RUN_JSON, refuse_other_options
 from cip_tamp.learning.skill_io import save_trained_skill
 from cip_tamp.learning.tasks import ablation, task
 from cip_tamp.learning.td3 import TD3, TD3Config
 from cip_tamp.schema import option_name, require, to_dict
 
 METRICS = "metrics.csv"
-RUN_JSON = "run.json"  # the TrainArgs, so plots and sweeps know what a folder holds
 EPISODES = "episodes.csv"
 BEST_SKILL = "best_skill"  # the actor of the best evaluation so far (evaluations swing; skill/ is the last)
 EVAL_SEED = 1_000_000_000  # eval scenes: EVAL_SEED + i, the same for every run and evaluation
-# options a resumed run may change: how long it goes on, where it is, and how it reports
-RESUMABLE_CHANGES = frozenset({"episodes", "resume", "out", "progress"})
-# options newer than some run folders, with the value that reproduces what those runs did
-BEFORE_OPTION = {"td3_short_step": 0}
 
 
 @dataclass(frozen=True)
@@ -125,14 +121,6 @@ def _write_csv(path: Path, rows: list[dict]) -> None:
     write_bytes(path, buf.getvalue().encode())
 
 
-def _flatten(options: dict, prefix: str = "") -> dict:
-    """``{"td3": {"n_step": 5}}`` as ``{"td3_n_step": 5}`` (the option's dest), so options compare one by one."""
-    flat = {}
-    for k, v in options.items():
-        flat.update(_flatten(v, f"{prefix}{k}_") if isinstance(v, dict) else {f"{prefix}{k}": v})
-    return flat
-
-
 def run_episode(env: CipEnv, act, seed: int, options: dict | None = None, on_step=None) -> dict:
     """One episode with ``act(obs) -> action``; ``on_step(obs, a, r, next_obs, terminated)`` sees each step."""
     obs, info = env.reset(seed=seed, options=options)
@@ -200,7 +188,8 @@ class Trainer:
 
     def _restore(self) -> None:
         agent, buffers, meta, torch_rng = load_checkpoint(self.out)
-        self._refuse_other_options()
+        refuse_other_options(self.out, to_dict(self.args), f"resume with the options it was started with "
+                             f"({self.out / RUN_JSON}), or train without --resume into another --out")
         try:
             self.agent.load_state_dict(agent)
         except (RuntimeError, KeyError):  # torch's own message is a page of layer names
@@ -211,27 +200,6 @@ class Trainer:
         self.state = RunState(**meta)
         self.rng.bit_generator.state = self.state.rng
         torch.set_rng_state(torch_rng)
-
-    def _refuse_other_options(self) -> None:
-        """A resumed run with other options would silently become another run, and its ``run.json``
-        would then name only the new options; so every option but the episode count must match."""
-        path = self.out / RUN_JSON
-        if not path.exists():
-            return
-        try:
-            started = json.loads(path.read_text())
-        except ValueError:
-            started = None
-        if not isinstance(started, dict):
-            raise CheckpointError(f"{path}: not readable JSON; it records the run's options, restore it or "
-                                  "train without --resume into another --out") from None
-        was = {**BEFORE_OPTION, **_flatten(started)}
-        changed = [f"{option_name(k)} {was[k]} (given {v})"
-                   for k, v in _flatten(to_dict(self.args)).items()
-                   if k not in RESUMABLE_CHANGES and k in was and was[k] != v]
-        if changed:
-            raise CheckpointError(f"{self.out}: this run was started with {', '.join(changed)}; resume with the "
-                                  f"options it was started with ({path}), or train without --resume into another --out")
 
     def _fresh_env(self) -> CipEnv:
         if self.env is not None:
