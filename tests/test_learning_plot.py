@@ -17,6 +17,7 @@ from cip_tamp.learning.cli_args import dataclass_from_args
 from cip_tamp.learning.plot import load_curves, summary
 from cip_tamp.learning.sweep import SweepArgs, aggregate, plan, run_folder
 from cip_tamp.learning.trainer import TrainArgs
+from cip_tamp.schema import to_dict
 
 
 def fake_run(folder: Path, task: str, ablation: str, seed: int, success: list[float]) -> None:
@@ -56,10 +57,12 @@ def test_sweep_skips_finished_runs_and_resumes_started_ones(tmp_path):
     started = run_folder(args, "door", "e2e", 1)
     fake_run(started, "door", "e2e", 1, [0.0])
     (started / "checkpoint.pt").write_bytes(b"")
+    for folder, run in ((run_folder(args, "door", "cip", 0), ("door", "cip", 0)), (started, ("door", "e2e", 1))):
+        (folder / "run.json").write_text(json.dumps(to_dict(args.run_args(*run))))  # reused: the same options
     todo = {Path(a.out).name: a.resume for a in plan(args)}
     assert todo == {"door-cip-1": False, "door-e2e-0": False, "door-e2e-1": True}
     text = aggregate(args).read_text()
-    assert "door,cip,1,20,0.900 ± 0.000" in text and (tmp_path / "curves.png").exists()
+    assert "door,cip,1,20,0.9,0.0," in text and (tmp_path / "curves.png").exists()
 
 
 def test_sweep_passes_its_td3_options_action_frame_and_shaping_to_every_run(tmp_path):

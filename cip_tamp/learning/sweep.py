@@ -5,7 +5,7 @@ Why resumable by folder: every run lives in ``<out>/<task>-<ablation>-<seed>``; 
 re-running the same command after an interruption only does what is left -- and only the same command:
 a run on disk that was started with other options (its ``run.json``) is refused, as ``train --resume``
 refuses it. Results are aggregated into
-``summary.csv`` (mean ± standard error over seeds) and the Fig.-3 plot.
+``summary.csv`` (mean and standard error over seeds, numeric columns) and the Fig.-3 plot.
 """
 
 from __future__ import annotations
@@ -126,20 +126,29 @@ def run_sweep(args: SweepArgs) -> Path:
     return aggregate(args)
 
 
+# summary.csv column prefix → metrics.csv column; each becomes <prefix>_mean and <prefix>_se
+SUMMARY_STATS = {"eval_success": "success_rate", "joint_limit_rate": "joint_limit_rate",
+                 "interventions": "interventions", "wall_time_s": "wall_time"}
+
+
+def _mean_se(values: list[float]) -> tuple[float, float]:
+    """Mean and standard error over seeds (0 for one seed); plain numbers, so the CSV is data."""
+    v = np.array(values, dtype=float)
+    se = v.std(ddof=1) / np.sqrt(len(v)) if len(v) > 1 else 0.0
+    return round(float(v.mean()), 6), round(float(se), 6)
+
+
 def aggregate(args: SweepArgs) -> Path:
+    """``summary.csv``: per task and ablation, mean and standard error over seeds at each run's last
+    evaluation, as numeric columns (``eval_success_mean``, ``eval_success_se``, ...); and ``curves.png``."""
     curves = load_curves([Path(args.out)])
     rows = []
     for (t, a), seeds in sorted(curves.items()):
         last = [s[max(s)] for s in seeds]
-
-        def stat(column: str, rows_: list[dict] = last) -> str:
-            v = np.array([r[column] for r in rows_])
-            se = v.std(ddof=1) / np.sqrt(len(v)) if len(v) > 1 else 0.0
-            return f"{v.mean():.3f} ± {se:.3f}"
-
-        rows.append({"task": t, "ablation": a, "seeds": len(seeds), "episodes": int(max(seeds[0])),
-                     "eval_success": stat("success_rate"), "joint_limit_rate": stat("joint_limit_rate"),
-                     "interventions": stat("interventions"), "wall_time_s": stat("wall_time")})
+        row = {"task": t, "ablation": a, "seeds": len(seeds), "episodes": int(max(seeds[0]))}
+        for prefix, column in SUMMARY_STATS.items():
+            row[f"{prefix}_mean"], row[f"{prefix}_se"] = _mean_se([r[column] for r in last])
+        rows.append(row)
     buf = io.StringIO()
     writer = csv.DictWriter(buf, fieldnames=list(rows[0]))
     writer.writeheader()
