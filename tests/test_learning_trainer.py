@@ -19,6 +19,7 @@ import torch
 from cip_tamp.cip import load_skill
 from cip_tamp.learning import OBSERVATION_NAMES, TD3Config, TrainArgs, Trainer, bind_policy, train
 from cip_tamp.learning.checkpoint import CHECKPOINT, CheckpointError, load_checkpoint
+from cip_tamp.learning.run_lock import RunFolderLock
 
 torch.set_num_threads(1)
 
@@ -156,3 +157,25 @@ def test_killed_run_resumes_to_the_same_numbers(tmp_path):
 def test_train_args_validate_the_schedule():
     with pytest.raises(ValueError, match="multiple of --checkpoint-every"):
         dataclasses.replace(small(Path("x")), eval_every=3)
+
+
+@pytest.mark.slow
+def test_two_trains_into_one_folder_the_second_is_refused_and_a_kill_frees_the_folder(tmp_path):
+    out = tmp_path / "run"
+    cmd = [sys.executable, "-m", "cip_tamp.cli.main", "train", "--task", "slide", "--ablation", "safety",
+           "--episodes", "50", "--out", str(out), "--eval-episodes", "1", "--eval-start", "teleport",
+           "--learning-starts", "15", "--batch-size", "16", "--no-progress", "--td3-hidden", "32", "32"]
+    procs = [subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True) for _ in range(2)]
+    try:
+        deadline = time.time() + 120
+        while all(p.poll() is None for p in procs) and time.time() < deadline:
+            time.sleep(0.05)
+        refused, running = sorted(procs, key=lambda p: p.poll() is None)
+        assert refused.poll() == 2 and running.poll() is None, "the second train was not refused while the first ran"
+        err = refused.stderr.read()
+        assert err.count("\n") == 1 and f"{out}: another cip-tamp train (pid {running.pid}) holds this run folder" in err
+    finally:
+        for p in procs:
+            p.kill()
+            p.communicate()
+    RunFolderLock(out).release()  # the killed run's lock went with it

@@ -33,6 +33,7 @@ from cip_tamp.learning.head import StartMode
 from cip_tamp.learning.nstep import NStepWriter
 from cip_tamp.learning.replay import ReplayBuffer
 from cip_tamp.learning.rewards import RewardConfig
+from cip_tamp.learning.run_lock import RunFolderLock
 from cip_tamp.learning.run_record import RUN_JSON, refuse_other_options
 from cip_tamp.learning.skill_io import save_trained_skill
 from cip_tamp.learning.tasks import ablation, task
@@ -165,11 +166,16 @@ class Trainer:
         self.rng = np.random.default_rng(args.seed)
         self.state = RunState()
         self.env: CipEnv | None = None
-        if args.resume:
-            self._restore()
-        elif (self.out / CHECKPOINT).exists():  # a fresh start would overwrite that run's checkpoint
-            raise CheckpointError(f"{self.out} already holds a run ({CHECKPOINT}); add --resume to continue it, "
-                                  "or give another --out")
+        self.lock = RunFolderLock(self.out)  # before the folder is read: another train may be writing it
+        try:
+            if args.resume:
+                self._restore()
+            elif (self.out / CHECKPOINT).exists():  # a fresh start would overwrite that run's checkpoint
+                raise CheckpointError(f"{self.out} already holds a run ({CHECKPOINT}); add --resume to continue "
+                                      "it, or give another --out")
+        except BaseException:
+            self.lock.release()
+            raise
 
     def _nstep_writer(self, buffer: ReplayBuffer) -> NStepWriter:
         td3 = self.args.td3
@@ -282,6 +288,13 @@ class Trainer:
                 "wall_time": round(self.state.wall_time + time.perf_counter() - t0, 2)}
 
     def train(self) -> RunState:
+        """Run to ``episodes``, then free the run folder (also when the run fails)."""
+        try:
+            return self._train()
+        finally:
+            self.lock.release()
+
+    def _train(self) -> RunState:
         args = self.args
         self.out.mkdir(parents=True, exist_ok=True)
         write_bytes(self.out / RUN_JSON, json.dumps(to_dict(args), indent=1).encode())
