@@ -27,7 +27,7 @@ class RunFolderLock:
         path = Path(folder) / LOCK
         try:
             path.parent.mkdir(parents=True, exist_ok=True)
-            self._file = open(path, "a+")  # held open for the run: the lock lives with the fd
+            self._file = open(path, "a+")  # noqa: SIM115 -- held for the run: the lock lives with the fd
         except OSError as err:
             raise CipTampError(f"{folder}: cannot be a run folder ({err.strerror or err}); give another --out") from None
         try:

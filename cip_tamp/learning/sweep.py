@@ -111,7 +111,7 @@ def run_sweep(args: SweepArgs) -> Path:
         if args.address:
             start_ray(args.address)
         else:
-            start_ray(num_cpus=args.parallel, include_dashboard=False)
+            start_ray(num_cpus=args.parallel)
         try:
             remote = ray.remote(num_cpus=1)(_train_remote)
             pending = [remote.remote(a) for a in todo]
