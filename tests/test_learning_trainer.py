@@ -179,3 +179,19 @@ def test_two_trains_into_one_folder_the_second_is_refused_and_a_kill_frees_the_f
             p.kill()
             p.communicate()
     RunFolderLock(out).release()  # the killed run's lock went with it
+
+
+@pytest.mark.slow
+def test_train_says_what_it_does_before_its_progress_bar(tmp_path):
+    cmd = [sys.executable, "-m", "cip_tamp.cli.main", "train", "--task", "slide", "--ablation", "cip_bc",
+           "--demos", "1", "--pretrain-updates", "5", "--bc-warmup-steps", "5", "--episodes", "1", "--eval-every", "1",
+           "--checkpoint-every", "1", "--eval-episodes", "1", "--eval-start", "teleport", "--batch-size", "16",
+           "--td3-hidden", "32", "32", "--out", str(tmp_path / "run")]
+    out = subprocess.run(cmd, capture_output=True, text=True, check=False, timeout=300)
+    assert out.returncode == 0, out.stderr
+    lines = out.stderr.replace("\r", "\n").splitlines()
+    stages = ["train: building the slide environment", "train: recording 1 expert demonstration",
+              "train: 5 pretraining updates", "train: training 1 episode"]
+    at = [next((i for i, line in enumerate(lines) if line.startswith(s)), None) for s in stages]
+    bar = next(i for i, line in enumerate(lines) if "slide-cip_bc-0:" in line)
+    assert None not in at and at == sorted(at) and at[-1] < bar, out.stderr

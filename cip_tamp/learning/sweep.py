@@ -26,7 +26,8 @@ from cip_tamp.learning.plot import load_curves, plot_curves
 from cip_tamp.learning.run_record import RUN_JSON, refuse_other_options
 from cip_tamp.learning.tasks import ABLATIONS, ablation, task
 from cip_tamp.learning.td3 import TD3Config
-from cip_tamp.learning.trainer import METRICS, TrainArgs, train
+from cip_tamp.learning.train_args import TrainArgs
+from cip_tamp.learning.trainer import METRICS, train
 from cip_tamp.ray_cluster import start_ray
 from cip_tamp.schema import require, to_dict
 

@@ -14,6 +14,7 @@ import csv
 import dataclasses
 import io
 import json
+import sys
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -22,75 +23,26 @@ import numpy as np
 import torch
 from tqdm import tqdm
 
-from cip_tamp.action_config import ActionFrame
 from cip_tamp.atomic import write_bytes
 from cip_tamp.cip.initiation import GraspInitiationSet
 from cip_tamp.learning.checkpoint import CHECKPOINT, CheckpointError, load_checkpoint, save_checkpoint
-from cip_tamp.learning.envs import ACTION_FRAME, ACTION_NAMES, OBSERVATION_NAMES, CipEnv
+from cip_tamp.learning.envs import ACTION_NAMES, OBSERVATION_NAMES, CipEnv
 from cip_tamp.learning.experts import ArticulationExpert
 from cip_tamp.learning.grasps import NoReachableGrasp
-from cip_tamp.learning.head import StartMode
 from cip_tamp.learning.nstep import NStepWriter
 from cip_tamp.learning.replay import ReplayBuffer
-from cip_tamp.learning.rewards import RewardConfig
+from cip_tamp.learning.rollout import episode_seed, evaluate, run_episode
 from cip_tamp.learning.run_lock import RunFolderLock
 from cip_tamp.learning.run_record import RUN_JSON, refuse_other_options
 from cip_tamp.learning.skill_io import save_trained_skill
 from cip_tamp.learning.tasks import ablation, task
-from cip_tamp.learning.td3 import TD3, TD3Config
-from cip_tamp.schema import option_name, require, to_dict
+from cip_tamp.learning.td3 import TD3
+from cip_tamp.learning.train_args import TrainArgs
+from cip_tamp.schema import to_dict
 
 METRICS = "metrics.csv"
 EPISODES = "episodes.csv"
 BEST_SKILL = "best_skill"  # the actor of the best evaluation so far (evaluations swing; skill/ is the last)
-EVAL_SEED = 1_000_000_000  # eval scenes: EVAL_SEED + i, the same for every run and evaluation
-
-
-@dataclass(frozen=True)
-class TrainArgs:
-    """One training run (the fields are the ``cip-tamp train`` options)."""
-
-    task: str = "door"  # door, drawer, slide, lever, open_door, open_drawer
-    ablation: str = "cip_bc"  # e2e, head, safety, mv, cip, cip_bc, e2e_bc
-    episodes: int = 50  # training episodes (demonstrations not counted)
-    seed: int = 0
-    out: str = "runs/door-cip_bc-0"  # run folder: metrics.csv, episodes.csv, checkpoint.pt, skill/, best_skill/
-    resume: bool = False  # continue the run in ``out`` from its checkpoint
-    eval_every: int = 10  # episodes between evaluations
-    eval_episodes: int = 10
-    eval_start: StartMode = "head"  # evaluation reaches the grasp by executing the head
-    train_start: StartMode = "teleport"  # training teleports to the same grasp (faster)
-    checkpoint_every: int = 5  # episodes between checkpoints (and env rebuilds)
-    learning_starts: int = 200  # env steps of uniform random actions before learning (0 with demos)
-    pretrain_updates: int = 1000  # critic + plain-BC updates on the demonstrations before the first episode
-    bc_warmup_steps: int = 500  # env steps with plain BC (no RL term, no Q-filter) while the critic learns
-    demo_noise: float = 0.1  # σ of the noise executed on top of the expert's action (the clean one is cloned)
-    demos: int = -1  # expert demonstrations to collect (-1: the ablation's own count, 10 for *_bc)
-    demo_tries: int = 30  # expert episodes tried at most per 10 demonstrations wanted
-    exploration_noise: float = 0.1
-    ucb_c: float = 1.0  # exploration weight c of the UCB over start grasps (cip, cip_bc)
-    action_frame: ActionFrame = ACTION_FRAME  # axes the 13-D action is read in: the hand's (tcp), the hand's alike for both wrist rolls (grip), the robot base's (world)
-    batch_size: int = 256
-    demo_batch_size: int = 64
-    buffer_size: int = 200_000
-    updates_per_step: int = 1
-    grasp_start_shaping: bool = RewardConfig.grasp_start_shaping  # reward shaping Φ from a grasp start too
-    threads: int = 1  # torch threads: 1 lets two runs share this machine's 2 cores
-    progress: bool = True
-    td3: TD3Config = field(default_factory=TD3Config)
-
-    def __post_init__(self) -> None:
-        task(self.task), ablation(self.ablation)
-        for name in ("episodes", "eval_every", "eval_episodes", "checkpoint_every", "batch_size", "threads"):
-            require(getattr(self, name) >= 1, name, "expected at least 1")
-        require(self.demos >= -1, "demos", "expected -1 (the ablation's count) or a count")
-        require(self.ucb_c >= 0.0, "ucb_c", "expected a non-negative exploration weight")
-        require(self.eval_every % self.checkpoint_every == 0, "eval_every",
-                f"expected a multiple of {option_name('checkpoint_every')} ({self.checkpoint_every})")
-
-    @property
-    def reward(self) -> RewardConfig:
-        return RewardConfig(gamma=self.td3.gamma, grasp_start_shaping=self.grasp_start_shaping)
 
 
 @dataclass
@@ -107,9 +59,8 @@ class RunState:
     rng: dict = field(default_factory=dict)
 
 
-def episode_seed(seed: int, episode: int) -> int:
-    """Episode ``e`` of run ``seed`` (demonstration tries use negative ``e``); non-negative for Gymnasium."""
-    return seed * 1_000_003 + 1000 + episode
+def _count(n: int, thing: str) -> str:
+    return f"{n} {thing}{'s' * (n != 1)}"
 
 
 def _write_csv(path: Path, rows: list[dict]) -> None:
@@ -120,35 +71,6 @@ def _write_csv(path: Path, rows: list[dict]) -> None:
     writer.writeheader()
     writer.writerows(rows)
     write_bytes(path, buf.getvalue().encode())
-
-
-def run_episode(env: CipEnv, act, seed: int, options: dict | None = None, on_step=None) -> dict:
-    """One episode with ``act(obs) -> action``; ``on_step(obs, a, r, next_obs, terminated)`` sees each step."""
-    obs, info = env.reset(seed=seed, options=options)
-    ret, steps = 0.0, 0
-    while True:
-        a = act(obs)
-        next_obs, r, terminated, truncated, step_info = env.step(a)
-        if on_step is not None:
-            on_step(obs, a, r, next_obs, terminated)
-        ret, steps, obs = ret + r, steps + 1, next_obs
-        if terminated or truncated:
-            return {"steps": steps, "return": round(ret, 4), "reason": step_info["reason"],
-                    "success": int(step_info["success"]), "fraction": round(step_info["fraction"], 4),
-                    "joint_limit": int(step_info["joint_limit"]), "interventions": step_info["interventions"],
-                    "grasp": -1 if info["grasp"] is None else info["grasp"]}
-
-
-def evaluate(agent: TD3, args: TrainArgs, initiation: dict) -> list[dict]:
-    """``eval_episodes`` deterministic episodes on fixed scenes; the initiation set is read, not updated."""
-    env = CipEnv(args.task, args.ablation, start_mode=args.eval_start, learn_initiation=False,
-                 reward_config=args.reward, action_frame=args.action_frame)
-    env.initiation = GraspInitiationSet.from_dict(initiation)
-    try:
-        return [run_episode(env, lambda obs: agent.act(obs, deployed=True), EVAL_SEED + i)
-                for i in range(args.eval_episodes)]
-    finally:
-        env.close()
 
 
 class Trainer:
@@ -227,6 +149,7 @@ class Trainer:
         expert = ArticulationExpert(env)
         tries = 0
         max_tries = self.args.demo_tries * max(1, self.demos_wanted) // 10
+        self._say(f"recording {_count(self.demos_wanted, 'expert demonstration')} (at most {max_tries} tries)")
         while self.state.demos < self.demos_wanted and tries < max_tries:
             steps: list[tuple] = []
             obs, _ = env.reset(seed=episode_seed(self.args.seed, -1 - tries))
@@ -252,6 +175,9 @@ class Trainer:
                 self.writer.end_episode()
                 demo_writer.end_episode()
         self.state.initiation = env.initiation.to_dict()
+        if self.args.pretrain_updates and len(self.demo):
+            self._say(f"{self.args.pretrain_updates} pretraining updates (critic and plain BC) on "
+                      f"{_count(self.state.demos, 'demonstration')}")
         for _ in range(self.args.pretrain_updates if len(self.demo) else 0):
             self.agent.update(self.demo.sample(self.rng, self.args.batch_size),
                               self.demo.sample(self.rng, self.args.demo_batch_size), bc_only=True)
@@ -299,9 +225,11 @@ class Trainer:
         self.out.mkdir(parents=True, exist_ok=True)
         write_bytes(self.out / RUN_JSON, json.dumps(to_dict(args), indent=1).encode())
         t0 = time.perf_counter()
+        self._say(f"building the {args.task} environment ({args.ablation})")
         if self.state.episode == 0 and self.state.demos < self.demos_wanted and not self.state.episodes:
             self._collect_demos()
         self._fresh_env()
+        self._say_training()
         bar = tqdm(total=args.episodes, initial=self.state.episode, disable=not args.progress,
                    desc=f"{args.task}-{args.ablation}-{args.seed}", unit="ep")
         while self.state.episode < args.episodes:
@@ -325,6 +253,19 @@ class Trainer:
         self.save_skill()
         self.env.close()
         return self.state
+
+    def _say(self, stage: str) -> None:
+        """One stderr line per stage before the progress bar, so a user sees at once what the run does."""
+        if self.args.progress:
+            print(f"train: {stage}", file=sys.stderr, flush=True)
+
+    def _say_training(self) -> None:
+        episode, steps, starts = self.state.episode, self.state.env_steps, self._learning_starts()
+        warmup = (f"; warm-up: random actions until env step {starts}" if steps < starts else
+                  f"; warm-up: plain BC until env step {self.args.bc_warmup_steps}"
+                  if len(self.demo) and steps < self.args.bc_warmup_steps else "")
+        self._say(f"training {_count(self.args.episodes - episode, 'episode')}"
+                  f"{f' from episode {episode}' if episode else ''}{warmup}")
 
     def _best_so_far(self) -> bool:
         """Did the latest evaluation beat every earlier one (the first always does)?"""
