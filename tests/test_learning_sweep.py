@@ -48,7 +48,7 @@ def test_an_out_of_range_sweep_option_is_named_as_given(capsys, tmp_path, args, 
     assert not (tmp_path / "s").exists()
 
 
-def test_sweep_passes_checkpoint_every_to_every_run(capsys, tmp_path):
+def test_sweep_passes_checkpoint_every_to_every_run(tmp_path):
     args = SweepArgs(tasks=("slide",), ablations=("cip",), seeds=2, episodes=4, eval_every=2, checkpoint_every=1,
                      out=str(tmp_path))
     assert [(a.eval_every, a.checkpoint_every) for a in plan(args)] == [(2, 1), (2, 1)]
