@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import csv
 import json
+import subprocess
+import sys
 from pathlib import Path
 
 import pytest
@@ -90,3 +92,20 @@ def test_the_summary_holds_numbers(tmp_path):
                    "eval_success_mean": 0.75, "eval_success_se": 0.25,
                    "joint_limit_rate_mean": 0.0, "joint_limit_rate_se": 0.0,
                    "interventions_mean": 2.0, "interventions_se": 0.0, "wall_time_s_mean": 3.0, "wall_time_s_se": 0.0}
+
+
+@pytest.mark.slow
+def test_a_run_that_refuses_to_start_stops_the_sweep_in_one_line(tmp_path):
+    """The refusal happens in a Ray worker (here: a started run whose checkpoint is damaged); the sweep
+    must say it as train would, not as a remote traceback."""
+    out = tmp_path / "s"
+    run, = plan(SweepArgs(tasks=("slide",), ablations=("cip",), seeds=1, episodes=4, eval_every=2,
+                          checkpoint_every=2, out=str(out)))
+    record(Path(run.out), to_dict(run), [2])
+    (Path(run.out) / "checkpoint.pt").write_bytes(b"not a checkpoint")
+    done = subprocess.run([sys.executable, "-m", "cip_tamp.cli.main", "sweep", *SMALL, "--seeds", "1", "--out", str(out)],
+                          capture_output=True, text=True, check=False, timeout=300)
+    assert done.returncode == 2
+    last = done.stderr.replace("\r", "\n").strip().splitlines()[-1]
+    assert last.startswith(f"cip-tamp sweep: error: {run.out}/checkpoint.pt: unreadable checkpoint"), done.stderr
+    assert "Traceback" not in done.stderr

@@ -15,12 +15,14 @@ import dataclasses
 import io
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 from tqdm import tqdm
 
 from cip_tamp.action_config import ActionFrame
 from cip_tamp.atomic import write_bytes
+from cip_tamp.errors import CipTampError
 from cip_tamp.learning.checkpoint import CHECKPOINT
 from cip_tamp.learning.plot import load_curves, plot_curves
 from cip_tamp.learning.run_record import RUN_JSON, refuse_other_options
@@ -42,7 +44,7 @@ class SweepArgs:
     episodes: int = 50  # training episodes per run
     eval_every: int = 10  # episodes between evaluations
     eval_episodes: int = 10  # deterministic evaluation episodes per evaluation
-    checkpoint_every: int = TrainArgs.checkpoint_every  # episodes between checkpoints (eval_every is a multiple)
+    checkpoint_every: int = TrainArgs.checkpoint_every  # episodes between checkpoints (--eval-every a multiple of it)
     out: str = "runs/sweep"  # one folder per run, plus summary.csv and curves.png
     address: str = ""  # Ray cluster address ('auto', 'ray://host:10001'); empty: a local Ray
     parallel: int = 1  # runs at once on a local Ray (this machine: 1, its 2 cores are shared)
@@ -103,6 +105,19 @@ def _train_remote(args: TrainArgs) -> str:
     return args.out
 
 
+def _result(ref: Any) -> str:
+    """A run's folder; a run that refused (a :class:`CipTampError` in its worker) stops the sweep with
+    that error's one line, not with Ray's remote traceback around it."""
+    import ray
+
+    try:
+        return ray.get(ref)
+    except ray.exceptions.RayTaskError as err:
+        if isinstance(err.cause, CipTampError):
+            raise err.cause from None
+        raise
+
+
 def run_sweep(args: SweepArgs) -> Path:
     """Run what is left on Ray, then write ``summary.csv`` and ``curves.png``; returns the summary path."""
     import ray  # imported here: only the sweep needs Ray, and importing it takes seconds
@@ -120,7 +135,7 @@ def run_sweep(args: SweepArgs) -> Path:
                 while pending:  # a timeout, so Ctrl-C is seen between runs' completions
                     done, pending = ray.wait(pending, num_returns=1, timeout=1.0)
                     for ref in done:
-                        bar.set_postfix(last=Path(ray.get(ref)).name)
+                        bar.set_postfix(last=Path(_result(ref)).name)
                         bar.update(1)
         finally:
             ray.shutdown()
