@@ -4,8 +4,8 @@ Why resumable by folder: every run lives in ``<out>/<task>-<ablation>-<seed>``; 
 ``metrics.csv`` reached the episode budget) is skipped, a started one resumes from its checkpoint, so
 re-running the same command after an interruption only does what is left -- and only the same command:
 a run on disk that was started with other options (its ``run.json``) is refused, as ``train --resume``
-refuses it. Results are aggregated into
-``summary.csv`` (mean and standard error over seeds, numeric columns) and the Fig.-3 plot.
+refuses it. Results are aggregated into ``summary.csv`` (mean and standard error over seeds, numeric
+columns) and the Fig.-3 plot.
 """
 
 from __future__ import annotations

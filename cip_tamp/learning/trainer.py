@@ -74,6 +74,9 @@ def _write_csv(path: Path, rows: list[dict]) -> None:
 
 
 class Trainer:
+    """One run in ``args.out``; holds the folder's lock (:mod:`run_lock`) from construction until
+    :meth:`train` returns, so no other train writes the folder meanwhile."""
+
     def __init__(self, args: TrainArgs) -> None:
         self.args, self.out = args, Path(args.out)
         self.task, self.ablation = task(args.task), ablation(args.ablation)
