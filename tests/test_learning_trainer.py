@@ -19,6 +19,7 @@ import torch
 from cip_tamp.cip import load_skill
 from cip_tamp.learning import OBSERVATION_NAMES, TD3Config, TrainArgs, Trainer, bind_policy, train
 from cip_tamp.learning.checkpoint import CHECKPOINT, CheckpointError, load_checkpoint
+from cip_tamp.learning.run_lock import RunFolderLock
 
 torch.set_num_threads(1)
 
@@ -154,5 +155,43 @@ def test_killed_run_resumes_to_the_same_numbers(tmp_path):
 
 
 def test_train_args_validate_the_schedule():
-    with pytest.raises(ValueError, match="multiple of checkpoint_every"):
+    with pytest.raises(ValueError, match="multiple of --checkpoint-every"):
         dataclasses.replace(small(Path("x")), eval_every=3)
+
+
+@pytest.mark.slow
+def test_two_trains_into_one_folder_the_second_is_refused_and_a_kill_frees_the_folder(tmp_path):
+    out = tmp_path / "run"
+    cmd = [sys.executable, "-m", "cip_tamp.cli.main", "train", "--task", "slide", "--ablation", "safety",
+           "--episodes", "50", "--out", str(out), "--eval-episodes", "1", "--eval-start", "teleport",
+           "--learning-starts", "15", "--batch-size", "16", "--no-progress", "--td3-hidden", "32", "32"]
+    procs = [subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True) for _ in range(2)]
+    try:
+        deadline = time.time() + 120
+        while all(p.poll() is None for p in procs) and time.time() < deadline:
+            time.sleep(0.05)
+        refused, running = sorted(procs, key=lambda p: p.poll() is None)
+        assert refused.poll() == 2 and running.poll() is None, "the second train was not refused while the first ran"
+        err = refused.stderr.read()
+        assert err.count("\n") == 1 and f"{out}: another cip-tamp train (pid {running.pid}) holds this run folder" in err
+    finally:
+        for p in procs:
+            p.kill()
+            p.communicate()
+    RunFolderLock(out).release()  # the killed run's lock went with it
+
+
+@pytest.mark.slow
+def test_train_says_what_it_does_before_its_progress_bar(tmp_path):
+    cmd = [sys.executable, "-m", "cip_tamp.cli.main", "train", "--task", "slide", "--ablation", "cip_bc",
+           "--demos", "1", "--pretrain-updates", "5", "--bc-warmup-steps", "5", "--episodes", "1", "--eval-every", "1",
+           "--checkpoint-every", "1", "--eval-episodes", "1", "--eval-start", "teleport", "--batch-size", "16",
+           "--td3-hidden", "32", "32", "--out", str(tmp_path / "run")]
+    out = subprocess.run(cmd, capture_output=True, text=True, check=False, timeout=300)
+    assert out.returncode == 0, out.stderr
+    lines = out.stderr.replace("\r", "\n").splitlines()
+    stages = ["train: building the slide environment", "train: recording 1 expert demonstration",
+              "train: 5 pretraining updates", "train: training 1 episode"]
+    at = [next((i for i, line in enumerate(lines) if line.startswith(s)), None) for s in stages]
+    bar = next(i for i, line in enumerate(lines) if "slide-cip_bc-0:" in line)
+    assert None not in at and at == sorted(at) and at[-1] < bar, out.stderr

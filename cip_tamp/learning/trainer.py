@@ -14,6 +14,7 @@ import csv
 import dataclasses
 import io
 import json
+import sys
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -22,78 +23,26 @@ import numpy as np
 import torch
 from tqdm import tqdm
 
-from cip_tamp.action_config import ActionFrame
 from cip_tamp.atomic import write_bytes
 from cip_tamp.cip.initiation import GraspInitiationSet
 from cip_tamp.learning.checkpoint import CHECKPOINT, CheckpointError, load_checkpoint, save_checkpoint
-from cip_tamp.learning.envs import ACTION_FRAME, ACTION_NAMES, OBSERVATION_NAMES, CipEnv
+from cip_tamp.learning.envs import ACTION_NAMES, OBSERVATION_NAMES, CipEnv
 from cip_tamp.learning.experts import ArticulationExpert
 from cip_tamp.learning.grasps import NoReachableGrasp
-from cip_tamp.learning.head import StartMode
 from cip_tamp.learning.nstep import NStepWriter
 from cip_tamp.learning.replay import ReplayBuffer
-from cip_tamp.learning.rewards import RewardConfig
+from cip_tamp.learning.rollout import episode_seed, evaluate, run_episode
+from cip_tamp.learning.run_lock import RunFolderLock
+from cip_tamp.learning.run_record import RUN_JSON, refuse_other_options
 from cip_tamp.learning.skill_io import save_trained_skill
 from cip_tamp.learning.tasks import ablation, task
-from cip_tamp.learning.td3 import TD3, TD3Config
-from cip_tamp.schema import option_name, require, to_dict
+from cip_tamp.learning.td3 import TD3
+from cip_tamp.learning.train_args import TrainArgs
+from cip_tamp.schema import to_dict
 
 METRICS = "metrics.csv"
-RUN_JSON = "run.json"  # the TrainArgs, so plots and sweeps know what a folder holds
 EPISODES = "episodes.csv"
 BEST_SKILL = "best_skill"  # the actor of the best evaluation so far (evaluations swing; skill/ is the last)
-EVAL_SEED = 1_000_000_000  # eval scenes: EVAL_SEED + i, the same for every run and evaluation
-# options a resumed run may change: how long it goes on, where it is, and how it reports
-RESUMABLE_CHANGES = frozenset({"episodes", "resume", "out", "progress"})
-# options newer than some run folders, with the value that reproduces what those runs did
-BEFORE_OPTION = {"td3_short_step": 0}
-
-
-@dataclass(frozen=True)
-class TrainArgs:
-    """One training run (the fields are the ``cip-tamp train`` options)."""
-
-    task: str = "door"  # door, drawer, slide, lever, open_door, open_drawer
-    ablation: str = "cip_bc"  # e2e, head, safety, mv, cip, cip_bc, e2e_bc
-    episodes: int = 50  # training episodes (demonstrations not counted)
-    seed: int = 0
-    out: str = "runs/door-cip_bc-0"  # run folder: metrics.csv, episodes.csv, checkpoint.pt, skill/, best_skill/
-    resume: bool = False  # continue the run in ``out`` from its checkpoint
-    eval_every: int = 10  # episodes between evaluations
-    eval_episodes: int = 10
-    eval_start: StartMode = "head"  # evaluation reaches the grasp by executing the head
-    train_start: StartMode = "teleport"  # training teleports to the same grasp (faster)
-    checkpoint_every: int = 5  # episodes between checkpoints (and env rebuilds)
-    learning_starts: int = 200  # env steps of uniform random actions before learning (0 with demos)
-    pretrain_updates: int = 1000  # critic + plain-BC updates on the demonstrations before the first episode
-    bc_warmup_steps: int = 500  # env steps with plain BC (no RL term, no Q-filter) while the critic learns
-    demo_noise: float = 0.1  # σ of the noise executed on top of the expert's action (the clean one is cloned)
-    demos: int = -1  # expert demonstrations to collect (-1: the ablation's own count, 10 for *_bc)
-    demo_tries: int = 30  # expert episodes tried at most per 10 demonstrations wanted
-    exploration_noise: float = 0.1
-    ucb_c: float = 1.0  # exploration weight c of the UCB over start grasps (cip, cip_bc)
-    action_frame: ActionFrame = ACTION_FRAME  # axes the 13-D action is read in: the hand's (tcp), the hand's alike for both wrist rolls (grip), the robot base's (world)
-    batch_size: int = 256
-    demo_batch_size: int = 64
-    buffer_size: int = 200_000
-    updates_per_step: int = 1
-    grasp_start_shaping: bool = RewardConfig.grasp_start_shaping  # reward shaping Φ from a grasp start too
-    threads: int = 1  # torch threads: 1 lets two runs share this machine's 2 cores
-    progress: bool = True
-    td3: TD3Config = field(default_factory=TD3Config)
-
-    def __post_init__(self) -> None:
-        task(self.task), ablation(self.ablation)
-        for name in ("episodes", "eval_every", "eval_episodes", "checkpoint_every", "batch_size", "threads"):
-            require(getattr(self, name) >= 1, name, "expected at least 1")
-        require(self.demos >= -1, "demos", "expected -1 (the ablation's count) or a count")
-        require(self.ucb_c >= 0.0, "ucb_c", "expected a non-negative exploration weight")
-        require(self.eval_every % self.checkpoint_every == 0, "eval_every",
-                f"expected a multiple of checkpoint_every ({self.checkpoint_every})")
-
-    @property
-    def reward(self) -> RewardConfig:
-        return RewardConfig(gamma=self.td3.gamma, grasp_start_shaping=self.grasp_start_shaping)
 
 
 @dataclass
@@ -110,9 +59,8 @@ class RunState:
     rng: dict = field(default_factory=dict)
 
 
-def episode_seed(seed: int, episode: int) -> int:
-    """Episode ``e`` of run ``seed`` (demonstration tries use negative ``e``); non-negative for Gymnasium."""
-    return seed * 1_000_003 + 1000 + episode
+def _count(n: int, thing: str) -> str:
+    return f"{n} {thing}{'s' * (n != 1)}"
 
 
 def _write_csv(path: Path, rows: list[dict]) -> None:
@@ -125,44 +73,10 @@ def _write_csv(path: Path, rows: list[dict]) -> None:
     write_bytes(path, buf.getvalue().encode())
 
 
-def _flatten(options: dict, prefix: str = "") -> dict:
-    """``{"td3": {"n_step": 5}}`` as ``{"td3_n_step": 5}`` (the option's dest), so options compare one by one."""
-    flat = {}
-    for k, v in options.items():
-        flat.update(_flatten(v, f"{prefix}{k}_") if isinstance(v, dict) else {f"{prefix}{k}": v})
-    return flat
-
-
-def run_episode(env: CipEnv, act, seed: int, options: dict | None = None, on_step=None) -> dict:
-    """One episode with ``act(obs) -> action``; ``on_step(obs, a, r, next_obs, terminated)`` sees each step."""
-    obs, info = env.reset(seed=seed, options=options)
-    ret, steps = 0.0, 0
-    while True:
-        a = act(obs)
-        next_obs, r, terminated, truncated, step_info = env.step(a)
-        if on_step is not None:
-            on_step(obs, a, r, next_obs, terminated)
-        ret, steps, obs = ret + r, steps + 1, next_obs
-        if terminated or truncated:
-            return {"steps": steps, "return": round(ret, 4), "reason": step_info["reason"],
-                    "success": int(step_info["success"]), "fraction": round(step_info["fraction"], 4),
-                    "joint_limit": int(step_info["joint_limit"]), "interventions": step_info["interventions"],
-                    "grasp": -1 if info["grasp"] is None else info["grasp"]}
-
-
-def evaluate(agent: TD3, args: TrainArgs, initiation: dict) -> list[dict]:
-    """``eval_episodes`` deterministic episodes on fixed scenes; the initiation set is read, not updated."""
-    env = CipEnv(args.task, args.ablation, start_mode=args.eval_start, learn_initiation=False,
-                 reward_config=args.reward, action_frame=args.action_frame)
-    env.initiation = GraspInitiationSet.from_dict(initiation)
-    try:
-        return [run_episode(env, lambda obs: agent.act(obs, deployed=True), EVAL_SEED + i)
-                for i in range(args.eval_episodes)]
-    finally:
-        env.close()
-
-
 class Trainer:
+    """One run in ``args.out``; holds the folder's lock (:mod:`run_lock`) from construction until
+    :meth:`train` returns, so no other train writes the folder meanwhile."""
+
     def __init__(self, args: TrainArgs) -> None:
         self.args, self.out = args, Path(args.out)
         self.task, self.ablation = task(args.task), ablation(args.ablation)
@@ -177,11 +91,16 @@ class Trainer:
         self.rng = np.random.default_rng(args.seed)
         self.state = RunState()
         self.env: CipEnv | None = None
-        if args.resume:
-            self._restore()
-        elif (self.out / CHECKPOINT).exists():  # a fresh start would overwrite that run's checkpoint
-            raise CheckpointError(f"{self.out} already holds a run ({CHECKPOINT}); add --resume to continue it, "
-                                  "or give another --out")
+        self.lock = RunFolderLock(self.out)  # before the folder is read: another train may be writing it
+        try:
+            if args.resume:
+                self._restore()
+            elif (self.out / CHECKPOINT).exists():  # a fresh start would overwrite that run's checkpoint
+                raise CheckpointError(f"{self.out} already holds a run ({CHECKPOINT}); add --resume to continue "
+                                      "it, or give another --out")
+        except BaseException:
+            self.lock.release()
+            raise
 
     def _nstep_writer(self, buffer: ReplayBuffer) -> NStepWriter:
         td3 = self.args.td3
@@ -200,7 +119,8 @@ class Trainer:
 
     def _restore(self) -> None:
         agent, buffers, meta, torch_rng = load_checkpoint(self.out)
-        self._refuse_other_options()
+        refuse_other_options(self.out, to_dict(self.args), f"resume with the options it was started with "
+                             f"({self.out / RUN_JSON}), or train without --resume into another --out")
         try:
             self.agent.load_state_dict(agent)
         except (RuntimeError, KeyError):  # torch's own message is a page of layer names
@@ -211,27 +131,6 @@ class Trainer:
         self.state = RunState(**meta)
         self.rng.bit_generator.state = self.state.rng
         torch.set_rng_state(torch_rng)
-
-    def _refuse_other_options(self) -> None:
-        """A resumed run with other options would silently become another run, and its ``run.json``
-        would then name only the new options; so every option but the episode count must match."""
-        path = self.out / RUN_JSON
-        if not path.exists():
-            return
-        try:
-            started = json.loads(path.read_text())
-        except ValueError:
-            started = None
-        if not isinstance(started, dict):
-            raise CheckpointError(f"{path}: not readable JSON; it records the run's options, restore it or "
-                                  "train without --resume into another --out") from None
-        was = {**BEFORE_OPTION, **_flatten(started)}
-        changed = [f"{option_name(k)} {was[k]} (given {v})"
-                   for k, v in _flatten(to_dict(self.args)).items()
-                   if k not in RESUMABLE_CHANGES and k in was and was[k] != v]
-        if changed:
-            raise CheckpointError(f"{self.out}: this run was started with {', '.join(changed)}; resume with the "
-                                  f"options it was started with ({path}), or train without --resume into another --out")
 
     def _fresh_env(self) -> CipEnv:
         if self.env is not None:
@@ -253,6 +152,7 @@ class Trainer:
         expert = ArticulationExpert(env)
         tries = 0
         max_tries = self.args.demo_tries * max(1, self.demos_wanted) // 10
+        self._say(f"recording {_count(self.demos_wanted, 'expert demonstration')} (at most {max_tries} tries)")
         while self.state.demos < self.demos_wanted and tries < max_tries:
             steps: list[tuple] = []
             obs, _ = env.reset(seed=episode_seed(self.args.seed, -1 - tries))
@@ -278,6 +178,9 @@ class Trainer:
                 self.writer.end_episode()
                 demo_writer.end_episode()
         self.state.initiation = env.initiation.to_dict()
+        if self.args.pretrain_updates and len(self.demo):
+            self._say(f"{self.args.pretrain_updates} pretraining updates (critic and plain BC) on "
+                      f"{_count(self.state.demos, 'demonstration')}")
         for _ in range(self.args.pretrain_updates if len(self.demo) else 0):
             self.agent.update(self.demo.sample(self.rng, self.args.batch_size),
                               self.demo.sample(self.rng, self.args.demo_batch_size), bc_only=True)
@@ -314,13 +217,22 @@ class Trainer:
                 "wall_time": round(self.state.wall_time + time.perf_counter() - t0, 2)}
 
     def train(self) -> RunState:
+        """Run to ``episodes``, then free the run folder (also when the run fails)."""
+        try:
+            return self._train()
+        finally:
+            self.lock.release()
+
+    def _train(self) -> RunState:
         args = self.args
         self.out.mkdir(parents=True, exist_ok=True)
         write_bytes(self.out / RUN_JSON, json.dumps(to_dict(args), indent=1).encode())
         t0 = time.perf_counter()
+        self._say(f"building the {args.task} environment ({args.ablation})")
         if self.state.episode == 0 and self.state.demos < self.demos_wanted and not self.state.episodes:
             self._collect_demos()
         self._fresh_env()
+        self._say_training()
         bar = tqdm(total=args.episodes, initial=self.state.episode, disable=not args.progress,
                    desc=f"{args.task}-{args.ablation}-{args.seed}", unit="ep")
         while self.state.episode < args.episodes:
@@ -344,6 +256,19 @@ class Trainer:
         self.save_skill()
         self.env.close()
         return self.state
+
+    def _say(self, stage: str) -> None:
+        """One stderr line per stage before the progress bar, so a user sees at once what the run does."""
+        if self.args.progress:
+            print(f"train: {stage}", file=sys.stderr, flush=True)
+
+    def _say_training(self) -> None:
+        episode, steps, starts = self.state.episode, self.state.env_steps, self._learning_starts()
+        warmup = (f"; warm-up: random actions until env step {starts}" if steps < starts else
+                  f"; warm-up: plain BC until env step {self.args.bc_warmup_steps}"
+                  if len(self.demo) and steps < self.args.bc_warmup_steps else "")
+        self._say(f"training {_count(self.args.episodes - episode, 'episode')}"
+                  f"{f' from episode {episode}' if episode else ''}{warmup}")
 
     def _best_so_far(self) -> bool:
         """Did the latest evaluation beat every earlier one (the first always does)?"""
