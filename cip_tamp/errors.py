@@ -32,3 +32,11 @@ class UnknownNameError(CipTampError, KeyError):
 
     def __str__(self) -> str:  # KeyError would otherwise quote the message
         return self.args[0]
+
+
+class FileReadError(CipTampError):
+    """A file that cannot be read as text (missing, a folder, not permitted, not UTF-8); names the file."""
+
+    def __init__(self, path: str, problem: str) -> None:
+        self.path, self.problem = path, problem
+        super().__init__(f"{path}: {problem}")

@@ -15,7 +15,7 @@ from typing import Any, Literal, TypeVar, Union, get_args, get_origin, get_type_
 
 import yaml
 
-from cip_tamp.errors import ConfigError
+from cip_tamp.errors import ConfigError, FileReadError
 
 T = TypeVar("T")
 
@@ -133,18 +133,39 @@ def from_dict(cls: type[T], data: Any, source: str = "<dict>") -> T:
         raise ConfigError(source, err.field, err.problem) from None
 
 
-def load_yaml(cls: type[T], path: str | Path) -> T:
-    """Load one YAML file into ``cls``; every failure is a one-line :class:`ConfigError`."""
+def read_text(path: str | Path, what: str = "file") -> str:
+    """A UTF-8 text file's contents; a missing, unreadable or undecodable file is one :class:`FileReadError`
+    naming it (``what`` says what the file was meant to be, e.g. ``problem file``)."""
     path = Path(path)
     try:
-        data = yaml.safe_load(path.read_text())
+        data = path.read_bytes()
     except FileNotFoundError:
-        raise ConfigError(str(path), "<file>", "file not found") from None
+        raise FileReadError(str(path), f"{what} not found") from None
+    except IsADirectoryError:
+        raise FileReadError(str(path), f"is a folder, not a {what}") from None
+    except OSError as err:
+        raise FileReadError(str(path), f"cannot read it ({err.strerror})") from None
+    try:
+        return data.decode("utf-8")
+    except UnicodeDecodeError as err:
+        line = data[:err.start].count(b"\n") + 1
+        raise FileReadError(str(path), f"not UTF-8 text (byte 0x{data[err.start]:02x} on line {line}); "
+                                       "save it as UTF-8") from None
+
+
+def read_yaml(path: str | Path) -> Any:
+    """The plain data in one YAML file; every failure is one line naming the file."""
+    try:
+        return yaml.safe_load(read_text(path))
     except yaml.YAMLError as err:
         mark = getattr(err, "problem_mark", None)
         where = f" at line {mark.line + 1}" if mark else ""
         raise ConfigError(str(path), "<file>", f"not valid YAML{where}: {getattr(err, 'problem', err)}") from None
-    return from_dict(cls, data, str(path))
+
+
+def load_yaml(cls: type[T], path: str | Path) -> T:
+    """Load one YAML file into ``cls``; every failure is one line naming the file (and the field)."""
+    return from_dict(cls, read_yaml(path), str(path))
 
 
 def option_name(field: str) -> str:
@@ -163,4 +184,4 @@ def to_dict(obj: Any) -> Any:
     return obj
 
 
-__all__ = ["InvalidField", "from_dict", "load_yaml", "option_name", "require", "to_dict"]
+__all__ = ["InvalidField", "from_dict", "load_yaml", "option_name", "read_text", "read_yaml", "require", "to_dict"]

@@ -11,13 +11,11 @@ from __future__ import annotations
 from dataclasses import dataclass
 from pathlib import Path
 
-import yaml
-
 from cip_tamp.cip.conditions import JointFraction
 from cip_tamp.errors import CipTampError, ConfigError, UnknownNameError
 from cip_tamp.paths import data_dir
 from cip_tamp.pddl import PddlSyntaxError, SExpr, SList, Sym, read_sexpr, typed_list
-from cip_tamp.schema import from_dict, require
+from cip_tamp.schema import from_dict, read_text, read_yaml, require
 
 ROOT_TYPE = "object"
 
@@ -140,13 +138,13 @@ def load_planning_domain(name_or_folder: str | Path) -> PlanningDomain:
             raise UnknownNameError("domain", str(name_or_folder), available_planning_domains())
     pddl_path, tests_path = folder / "domain.pddl", folder / "predicates.yaml"
     try:
-        name, types, predicates = parse_domain_pddl(pddl_path.read_text())
+        name, types, predicates = parse_domain_pddl(read_text(pddl_path))
     except PddlSyntaxError as err:
         raise PlanningDomainError(str(pddl_path), str(err)) from None
     _check_types(str(pddl_path), types, predicates)
     if not tests_path.exists():
         raise PlanningDomainError(str(tests_path), "missing; every predicate needs a grounding test")
-    raw = yaml.safe_load(tests_path.read_text()) or {}
+    raw = read_yaml(tests_path) or {}
     if not isinstance(raw, dict):
         raise ConfigError(str(tests_path), "<top>", "expected a mapping: predicate name -> test")
     tests = {p: from_dict(PredicateTest, t, f"{tests_path} ({p})") for p, t in raw.items()}

@@ -10,6 +10,7 @@ from pathlib import Path
 
 from cip_tamp.errors import CipTampError
 from cip_tamp.pddl import Formula, PddlSyntaxError, SList, Sym, formula_from_sexpr, parse_formula, read_sexpr
+from cip_tamp.schema import read_text
 
 
 class GoalError(CipTampError):
@@ -27,10 +28,7 @@ def parse_goal(text: str) -> Formula:
 def read_problem_file(path: Path | str) -> tuple[str, Formula]:
     """``(define (problem P) (:domain D) (:goal G))`` → ``(D, G)``."""
     path = Path(path)
-    try:
-        text = path.read_text()
-    except FileNotFoundError:
-        raise GoalError(f"{path}: problem file not found") from None
+    text = read_text(path, "problem file")
     try:
         root = read_sexpr(text)
         if not (isinstance(root, SList) and root.items and isinstance(root.items[0], Sym)
