@@ -6,6 +6,7 @@ from __future__ import annotations
 import argparse
 import json
 
+from cip_tamp.cli.arg_types import non_negative_int
 from cip_tamp.cli.goal_args import add_goal_arguments, resolve_goal
 from cip_tamp.tamp.executor import ExecutorConfig
 
@@ -13,7 +14,7 @@ from cip_tamp.tamp.executor import ExecutorConfig
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     add_goal_arguments(parser)
     parser.add_argument("--scenes", type=int, default=50, help="number of scenes (default: 50)")
-    parser.add_argument("--seed", type=int, default=0, help="first scene seed (default: 0)")
+    parser.add_argument("--seed", type=non_negative_int, default=0, help="first scene seed (default: 0)")
     parser.add_argument("--max-grasps", type=int, default=ExecutorConfig.max_grasps,
                         help=f"grasps the hand is sent to per step before replanning (default: {ExecutorConfig.max_grasps})")
     parser.add_argument("--ray", action="store_true", help="run the scenes in parallel on Ray")

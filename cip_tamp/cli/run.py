@@ -11,12 +11,14 @@ import argparse
 import sys
 from pathlib import Path
 
+from cip_tamp.cli.arg_types import non_negative_int
 from cip_tamp.cli.goal_args import add_goal_arguments, resolve_goal
 from cip_tamp.tamp.executor import ExecutorConfig
 
 
 def add_run_arguments(parser: argparse.ArgumentParser, out: str, seed: int = 0) -> None:
-    parser.add_argument("--seed", type=int, default=seed, help=f"scene seed: object poses and sizes (default: {seed})")
+    parser.add_argument("--seed", type=non_negative_int, default=seed,
+                        help=f"scene seed: object poses and sizes (default: {seed})")
     parser.add_argument("--out", type=Path, default=Path(out), help=f"output folder (default: {out})")
     parser.add_argument("--max-grasps", type=int, default=ExecutorConfig.max_grasps,
                         help=f"grasps the hand is sent to per step before replanning (default: {ExecutorConfig.max_grasps})")
