@@ -27,3 +27,16 @@ def resolve_goal(args: argparse.Namespace) -> tuple[str, str, Formula]:
     if args.domain is None:
         raise GoalError("--domain is required with --goal")
     return args.domain, args.goal, parse_goal(args.goal)
+
+
+def check_goal(domain_name: str, goal: Formula, skills: Path | None, seed: int) -> None:
+    """Plan ``goal`` in the scene of ``seed`` as a reset world holds it, without a simulator: what a run would
+    refuse up front (an unknown or broken domain, a missing or tampered skill, a goal no skill reaches)
+    is refused here once, so ``evaluate`` never turns bad input into a failure per scene."""
+    from cip_tamp.scene.domain import load_domain
+    from cip_tamp.tamp import SkillLibrary, load_planning_domain, plan_task
+    from cip_tamp.tamp.scene_view import SceneView
+
+    scene_domain = load_domain(domain_name)
+    world = SceneView(scene_domain, scene_domain.sample_scene(seed))
+    plan_task(load_planning_domain(domain_name), SkillLibrary.load(skills), world, goal)
