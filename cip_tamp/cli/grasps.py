@@ -10,6 +10,7 @@ import argparse
 from pathlib import Path
 
 from cip_tamp.cli.arg_types import non_negative_int
+from cip_tamp.cli.outputs import image_output
 from cip_tamp.errors import CipTampError
 
 
@@ -17,12 +18,14 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--domain", default="door", help="domain to sample a scene from (default: door)")
     parser.add_argument("--part", help="part to grasp (default: the scene's first part)")
     parser.add_argument("--seed", type=non_negative_int, default=0, help="scene seed (default: 0)")
-    parser.add_argument("--out", type=Path, default=Path("grasps.png"), help="PNG to write (default: grasps.png)")
+    parser.add_argument("--out", type=Path, default=Path("grasps.png"),
+                        help="PNG to write, or a folder for grasps.png in it (default: grasps.png)")
     parser.add_argument("--skill", type=Path, help="skill folder whose initiation set colours the grasps")
     parser.add_argument("--trials", type=int, default=12, help="hold trials when no --skill is given (default: 12)")
 
 
 def run(args: argparse.Namespace) -> int:
+    args.out = image_output(args.out, "grasps.png")  # the file itself, checked before the simulator starts
     # imported here: the simulator prints its build time when loaded, and `cip-tamp --help` should not
     from cip_tamp.cip import load_skill
     from cip_tamp.cip.grasp_search import find_grasps

@@ -13,6 +13,7 @@ from pathlib import Path
 
 from cip_tamp.cli.arg_types import non_negative_int
 from cip_tamp.cli.goal_args import add_goal_arguments, resolve_goal
+from cip_tamp.cli.outputs import output_folder
 from cip_tamp.tamp.executor import ExecutorConfig
 
 
@@ -41,6 +42,7 @@ def _print_step(step) -> None:
 def execute(args: argparse.Namespace, domain: str, goal_text: str, goal, record: bool) -> int:
     from cip_tamp.tamp.session import RunRequest, execute_goal
 
+    output_folder(args.out)  # before the simulator starts: a bad --out must not cost the run
     request = RunRequest(domain, goal_text, goal, args.seed, args.skills, args.out, record, args.gui,
                          ExecutorConfig(max_grasps=args.max_grasps))
     print(f"# {domain}, seed {args.seed}: executing {goal_text}", file=sys.stderr, flush=True)

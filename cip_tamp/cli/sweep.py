@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import argparse
 
+from cip_tamp.cli.outputs import output_folder
 from cip_tamp.learning.cli_args import add_dataclass_arguments, dataclass_from_args
 from cip_tamp.learning.sweep import SweepArgs, plan, run_sweep
 
@@ -18,6 +19,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
+    output_folder(args.out)  # before Ray starts: the runs and the summary must have somewhere to go
     sweep = dataclass_from_args(SweepArgs, args)
     if args.dry_run:
         for a in plan(sweep):

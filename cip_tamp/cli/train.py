@@ -11,6 +11,7 @@ import argparse
 from pathlib import Path
 
 from cip_tamp.cli.arg_types import narrow_type, non_negative_int
+from cip_tamp.cli.outputs import output_folder
 from cip_tamp.learning.cli_args import add_dataclass_arguments, dataclass_from_args
 from cip_tamp.learning.trainer import TrainArgs, Trainer
 
@@ -22,6 +23,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
+    output_folder(args.out)  # before any episode: a bad --out must not cost the run
+    if args.skill_out:
+        output_folder(args.skill_out, "--skill-out")
     trainer = Trainer(dataclass_from_args(TrainArgs, args))
     state = trainer.train()
     if args.skill_out:
