@@ -17,6 +17,7 @@ from tqdm import tqdm
 
 from cip_tamp.errors import CipTampError
 from cip_tamp.ray_cluster import start_ray
+from cip_tamp.tamp.report import run_failure
 from cip_tamp.tamp.session import RunRequest, execute_goal
 
 
@@ -25,11 +26,33 @@ def _one(request: RunRequest) -> dict[str, Any]:
         report = execute_goal(request)
     except CipTampError as err:
         return {"seed": request.seed, "success": False, "reason": f"error: {err}", "contacts": 0, "wall_s": 0.0}
-    failed = next((s for s in report.steps if not s.effects_hold), None)
-    reason = "" if report.success else (f"{failed.action}: {failed.phase}/{failed.failure_reason}" if failed
-                                        else report.failure)
-    return {"seed": request.seed, "success": report.success, "reason": reason,
+    return {"seed": request.seed, "success": report.success, "reason": run_failure(report),
             "contacts": len(report.unexpected_contacts), "wall_s": report.wall_time_s}
+
+
+def _locally(requests: list[RunRequest], bar: tqdm) -> list[dict[str, Any]]:
+    rows = []
+    for request in requests:
+        rows.append(_one(request))
+        bar.update()
+    return rows
+
+
+def _on_ray(requests: list[RunRequest], address: str | None, bar: tqdm) -> list[dict[str, Any]]:
+    """The scenes on Ray, ``bar`` moved on as each scene's result arrives (not all at the end)."""
+    import ray
+
+    start_ray(address, ignore_reinit_error=True)
+    remote = ray.remote(_one)
+    pending = [remote.remote(r) for r in requests]
+    index = {ref: k for k, ref in enumerate(pending)}
+    rows: list[dict[str, Any]] = [{} for _ in requests]
+    while pending:
+        done, pending = ray.wait(pending, num_returns=1)
+        for ref in done:
+            rows[index[ref]] = ray.get(ref)
+            bar.update()
+    return rows
 
 
 def evaluate(request: RunRequest, scenes: int, ray_address: str | None = None, use_ray: bool = False,
@@ -37,14 +60,9 @@ def evaluate(request: RunRequest, scenes: int, ray_address: str | None = None, u
     """Run ``request`` on ``scenes`` consecutive scene seeds; returns the summary figures."""
     requests = [dataclasses.replace(request, seed=request.seed + k, out=None, record=False, gui=False)
                 for k in range(scenes)]
-    if use_ray:
-        import ray
-
-        start_ray(ray_address, ignore_reinit_error=True)
-        remote = ray.remote(_one)
-        rows = ray.get([remote.remote(r) for r in requests])
-    else:
-        rows = [_one(r) for r in tqdm(requests, desc="scenes", unit="scene", disable=not progress)]
+    # mininterval 0: a scene takes seconds, and each finished one is worth showing
+    with tqdm(total=scenes, desc="scenes", unit="scene", mininterval=0, disable=not progress) as bar:
+        rows = _on_ray(requests, ray_address, bar) if use_ray else _locally(requests, bar)
     wins = sum(r["success"] for r in rows)
     return {
         "domain": request.domain, "goal": request.goal_text, "first_seed": request.seed, "scenes": scenes,
