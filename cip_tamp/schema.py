@@ -184,4 +184,5 @@ def to_dict(obj: Any) -> Any:
     return obj
 
 
-__all__ = ["InvalidField", "from_dict", "load_yaml", "option_name", "read_text", "read_yaml", "require", "to_dict"]
+__all__ = ["InvalidField", "from_dict", "load_yaml", "option_name", "read_text", "read_yaml", "require",
+           "to_dict"]

@@ -53,14 +53,14 @@ def test_evaluate_min_success_fails_a_lower_rate(rate, code, monkeypatch, capsys
     def two_scenes(request, scenes, *rest, **options):
         rows = [{"seed": s, "success": s == 0, "reason": "" if s == 0 else "x: policy/stuck", "contacts": 0,
                  "wall_s": 1.0} for s in range(scenes)]
-        return {"domain": request.domain, "goal": request.goal_text, "first_seed": request.seed, "scenes": scenes,
-                "success_rate": 0.5, "failures": {"x: policy/stuck": 1}, "runs_with_unexpected_contacts": 0,
-                "median_wall_s": 1.0, "per_scene": rows}
+        return {"domain": request.domain, "goal": request.goal_text, "first_seed": request.seed,
+                "scenes": scenes, "success_rate": 0.5, "failures": {"x: policy/stuck": 1},
+                "runs_with_unexpected_contacts": 0, "median_wall_s": 1.0, "per_scene": rows}
 
     monkeypatch.setattr(evaluation, "evaluate", two_scenes)
     for extra in ((), ("--json",)):
-        got, out, err = run_cli(capsys, "evaluate", *KITCHEN_GOAL, "--scenes", "2", "--min-success", str(rate),
-                                *extra)
+        got, out, err = run_cli(capsys, "evaluate", *KITCHEN_GOAL, "--scenes", "2",
+                                "--min-success", str(rate), *extra)
         assert got == code and ("success rate" in out or '"success_rate": 0.5' in out)
         assert ("success rate 0.5 is below --min-success 0.6" in err) == (code == 1)
 
@@ -73,8 +73,8 @@ def test_evaluate_min_success_must_be_a_rate(rate, capsys):
 
 def test_evaluate_min_success_passes_a_measured_rate_that_reaches_it(capsys):
     """A goal that holds in a reset kitchen: one real scene, no motion, success rate 1."""
-    code, out, err = run_cli(capsys, "evaluate", "--domain", "kitchen", "--goal", "(closed door1)", "--scenes", "1",
-                             "--min-success", "1")
+    code, out, err = run_cli(capsys, "evaluate", "--domain", "kitchen", "--goal", "(closed door1)",
+                             "--scenes", "1", "--min-success", "1")
     assert code == 0 and "success rate 100%" in out, err
 
 
@@ -87,5 +87,6 @@ def test_evaluate_min_success_passes_a_measured_rate_that_reaches_it(capsys):
 ])
 def test_a_negative_seed_is_one_line_exit_2_at_once(args, tmp_path, capsys):
     out = ("--out", str(tmp_path / "o")) if args[0] != "evaluate" else ()
-    assert_refused(capsys, *args, "--seed", "-1", *out, fragments=("argument --seed: expected an integer >= 0, got -1",))
+    assert_refused(capsys, *args, "--seed", "-1", *out,
+                   fragments=("argument --seed: expected an integer >= 0, got -1",))
     assert not (tmp_path / "o").exists()

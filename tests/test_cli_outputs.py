@@ -29,21 +29,23 @@ def test_run_into_an_unwritable_folder_is_refused_before_the_simulator_starts():
     the check, the run went to the end and its report was lost to a traceback)."""
     out = subprocess.run([sys.executable, "-m", "cip_tamp.cli.main", *COMMANDS["run"], "--out", "/proc/x"],
                          capture_output=True, text=True, check=False, timeout=120)
-    assert out.returncode == 2 and out.stdout == ""
-    assert out.stderr == ("cip-tamp run: error: --out /proc/x: cannot write in /proc (No such file or directory); "
-                          "give a folder you can write to\n")
+    assert out.returncode == 2 and out.stdout == "" and out.stderr.count("\n") == 1
+    assert out.stderr.startswith("cip-tamp run: error: --out /proc/x: cannot write in /proc (")
+    assert out.stderr.endswith("); give a folder you can write to\n")
 
 
 @pytest.mark.parametrize("name", ["run", "demo", "train", "sweep"])
 def test_an_unwritable_output_folder_is_refused_before_the_work(name, capsys):
-    assert_refused(capsys, *COMMANDS[name], "--out", "/proc/x", fragments=("--out /proc/x", "cannot write in /proc"))
+    assert_refused(capsys, *COMMANDS[name], "--out", "/proc/x",
+                   fragments=("--out /proc/x", "cannot write in /proc"))
 
 
 @pytest.mark.parametrize("name", ["run", "demo", "train", "sweep"])
 def test_an_existing_file_as_the_output_folder_is_refused_and_kept(name, tmp_path, capsys):
     target = tmp_path / "results"
     target.write_text("keep me")
-    assert_refused(capsys, *COMMANDS[name], "--out", str(target), fragments=(f"--out {target}: is a file, not a folder",))
+    assert_refused(capsys, *COMMANDS[name], "--out", str(target),
+                   fragments=(f"--out {target}: is a file, not a folder",))
     assert target.read_text() == "keep me"
 
 

@@ -36,7 +36,8 @@ def test_a_non_utf8_skill_yaml_names_the_file(tmp_path, capsys):
     skill = tmp_path / "open_door"
     shutil.copytree(data_root() / "skills" / "open_door", skill)
     _append_latin1(skill / "skill.yaml")
-    assert_refused(capsys, "skills", "validate", str(skill), fragments=(f"{skill / 'skill.yaml'}: not UTF-8",))
+    assert_refused(capsys, "skills", "validate", str(skill),
+                   fragments=(f"{skill / 'skill.yaml'}: not UTF-8",))
 
 
 def test_a_non_utf8_problem_file_names_the_file(tmp_path, capsys):

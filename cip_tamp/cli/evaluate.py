@@ -25,7 +25,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--address", help="Ray cluster address (default: a local Ray)")
     parser.add_argument("--json", action="store_true", help="print one JSON object")
     parser.add_argument("--min-success", type=rate, metavar="RATE",
-                        help="exit 1 when the success rate is below RATE (0 to 1; default: exit 0 whatever it is)")
+                        help="exit 1 when the success rate is below RATE (0 to 1; default: always exit 0)")
 
 
 def run(args: argparse.Namespace) -> int:
