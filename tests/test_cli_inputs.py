@@ -82,11 +82,12 @@ def test_evaluate_min_success_passes_a_measured_rate_that_reaches_it(capsys):
     ("run", *KITCHEN_GOAL),
     ("demo",),
     ("evaluate", *KITCHEN_GOAL),
+    ("plan", *KITCHEN_GOAL),
     ("grasps", "--domain", "door"),
     ("train", "--task", "slide", "--episodes", "1"),
 ])
 def test_a_negative_seed_is_one_line_exit_2_at_once(args, tmp_path, capsys):
-    out = ("--out", str(tmp_path / "o")) if args[0] != "evaluate" else ()
+    out = ("--out", str(tmp_path / "o")) if args[0] not in ("evaluate", "plan") else ()
     assert_refused(capsys, *args, "--seed", "-1", *out,
                    fragments=("argument --seed: expected an integer >= 0, got -1",))
     assert not (tmp_path / "o").exists()

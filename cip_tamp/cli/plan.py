@@ -10,6 +10,7 @@ import argparse
 import sys
 from pathlib import Path
 
+from cip_tamp.cli.arg_types import non_negative_int
 from cip_tamp.cli.goal_args import add_goal_arguments, resolve_goal
 from cip_tamp.scene.domain import load_domain
 from cip_tamp.tamp import SkillLibrary, load_planning_domain, load_task_profile, plan_task
@@ -18,7 +19,7 @@ from cip_tamp.tamp.scene_view import SceneView
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     add_goal_arguments(parser)
-    parser.add_argument("--seed", type=int, default=0, help="scene seed (default: 0)")
+    parser.add_argument("--seed", type=non_negative_int, default=0, help="scene seed (default: 0)")
     parser.add_argument("--profile", type=Path, help="task-planner profile (default: planner/task.yaml)")
 
 
