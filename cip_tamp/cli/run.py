@@ -11,13 +11,16 @@ import argparse
 import sys
 from pathlib import Path
 
+from cip_tamp.cli.arg_types import non_negative_int
 from cip_tamp.cli.goal_args import add_goal_arguments, resolve_goal
+from cip_tamp.cli.outputs import output_folder
 from cip_tamp.tamp.executor import ExecutorConfig
 from cip_tamp.tamp.report import StepReport
 
 
 def add_run_arguments(parser: argparse.ArgumentParser, out: str, seed: int = 0) -> None:
-    parser.add_argument("--seed", type=int, default=seed, help=f"scene seed: object poses and sizes (default: {seed})")
+    parser.add_argument("--seed", type=non_negative_int, default=seed,
+                        help=f"scene seed: object poses and sizes (default: {seed})")
     parser.add_argument("--out", type=Path, default=Path(out), help=f"output folder (default: {out})")
     parser.add_argument("--max-grasps", type=int, default=ExecutorConfig.max_grasps,
                         help=f"grasps the hand is sent to per step before replanning (default: {ExecutorConfig.max_grasps})")
@@ -40,6 +43,7 @@ def _print_step(step: StepReport) -> None:
 def execute(args: argparse.Namespace, domain: str, goal_text: str, goal, record: bool) -> int:
     from cip_tamp.tamp.session import RunRequest, execute_goal
 
+    output_folder(args.out)  # before the simulator starts: a bad --out must not cost the run
     request = RunRequest(domain, goal_text, goal, args.seed, args.skills, args.out, record, args.gui,
                          ExecutorConfig(max_grasps=args.max_grasps))
     print(f"# {domain}, seed {args.seed}: executing {goal_text}", file=sys.stderr, flush=True)
