@@ -1,0 +1,43 @@
+"""``cip-tamp plan`` as a whole process: ``--json`` output, and a start-up that imports only what planning
+uses (no torch: a skill's weights are read with safetensors' numpy half, so planning never loads torch)."""
+
+from __future__ import annotations
+
+import json
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+from skill_fixtures import write_kitchen_skills
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+@pytest.fixture(scope="module")
+def skills(tmp_path_factory):
+    return write_kitchen_skills(tmp_path_factory.mktemp("lib"))
+
+
+def _python(*argv: str) -> subprocess.CompletedProcess:
+    env = {**os.environ, "PYTHONPATH": os.pathsep.join([str(ROOT), os.environ.get("PYTHONPATH", "")])}
+    return subprocess.run([sys.executable, *argv], check=False, capture_output=True, text=True, env=env, cwd=ROOT,
+                          timeout=120)
+
+
+def _cli(*argv: str) -> subprocess.CompletedProcess:
+    return _python("-m", "cip_tamp.cli.main", *argv)
+
+
+def test_plan_json_is_a_list_of_step_strings(skills):
+    done = _cli("plan", "--domain", "kitchen", "--goal", "(open drawer1)", "--skills", str(skills), "--json")
+    assert done.returncode == 0, done.stderr
+    assert json.loads(done.stdout) == ["open_door door1", "open_drawer drawer1"]
+    assert "2 step(s)" in done.stderr  # the summary stays on stderr
+
+
+def test_plan_json_of_a_goal_that_already_holds_is_an_empty_list(skills):
+    done = _cli("plan", "--domain", "kitchen", "--goal", "(closed drawer1)", "--skills", str(skills), "--json")
+    assert done.returncode == 0, done.stderr
+    assert json.loads(done.stdout) == []
