@@ -41,3 +41,12 @@ def test_plan_json_of_a_goal_that_already_holds_is_an_empty_list(skills):
     done = _cli("plan", "--domain", "kitchen", "--goal", "(closed drawer1)", "--skills", str(skills), "--json")
     assert done.returncode == 0, done.stderr
     assert json.loads(done.stdout) == []
+
+
+def test_plan_does_not_import_torch(skills):
+    """The fixture skills carry MLP weights: loading them to plan must not pull in torch (about 1.5 s)."""
+    check = ("import sys; from cip_tamp.cli.main import main; code = main(sys.argv[1:]); "
+             "print('torch' in sys.modules, file=sys.stderr); sys.exit(code)")
+    done = _python("-c", check, "plan", "--domain", "kitchen", "--goal", "(open drawer1)", "--skills", str(skills))
+    assert done.returncode == 0, done.stderr
+    assert done.stderr.splitlines()[-1] == "False", "plan imported torch"

@@ -23,10 +23,11 @@ import yaml
 from cip_tamp.atomic import atomic_dir, write_bytes
 from cip_tamp.cip.interface import InitiationSet, Policy
 from cip_tamp.cip.spec import FileEntry, SkillFiles, SkillSpec
+from cip_tamp.cip.weights import TensorWeights
 from cip_tamp.errors import CipTampError
 from cip_tamp.schema import from_dict, load_yaml, to_dict
 
-if TYPE_CHECKING:  # torch is imported only when weights are read or written (planning never needs it)
+if TYPE_CHECKING:  # torch is imported only when weights are written or used (reading them needs numpy only)
     import torch
 
 SKILL_YAML = "skill.yaml"
@@ -49,12 +50,12 @@ class SkillFileError(CipTampError):
 class Skill:
     """A skill loaded from disk; satisfies :class:`~cip_tamp.cip.interface.CIP`.
 
-    ``weights`` is the policy's state dict as saved; ``policy`` stays ``None`` until the learning layer
-    binds a network to it (``dataclasses.replace(skill, policy=...)``).
+    ``weights`` is the policy's state dict as saved (torch tensors made on first access); ``policy`` stays
+    ``None`` until the learning layer binds a network to it (``dataclasses.replace(skill, policy=...)``).
     """
 
     spec: SkillSpec
-    weights: dict[str, torch.Tensor] | None = None
+    weights: Mapping[str, torch.Tensor] | None = None
     initiation_data: dict[str, Any] | None = None
     root: Path | None = None
     policy: Policy | None = None
@@ -119,7 +120,7 @@ def _read_checked(folder: Path, entry: FileEntry) -> bytes:
     return data
 
 
-def _load_weights(path: Path, data: bytes, expected: dict[str, tuple[int, ...]]) -> dict[str, torch.Tensor]:
+def _load_weights(path: Path, data: bytes, expected: dict[str, tuple[int, ...]]) -> TensorWeights:
     # safetensors: an 8-byte little-endian header length, then a JSON header. Checked first because a
     # valid header length can itself start with the pickle opcode byte 0x80.
     header_ok = len(data) >= 9 and 2 <= struct.unpack("<Q", data[:8])[0] <= len(data) - 8 and data[8:9] == b"{"
@@ -128,18 +129,16 @@ def _load_weights(path: Path, data: bytes, expected: dict[str, tuple[int, ...]])
                                    "save weights with safetensors (save_skill does)")
     if not header_ok:
         raise SkillFileError(path, "is not a safetensors file -- refused")
-    from safetensors import SafetensorError
-    from safetensors.torch import load as load_safetensors
     try:
-        tensors = load_safetensors(data)
-    except SafetensorError as err:
+        tensors = TensorWeights(data)
+    except ValueError as err:
         raise SkillFileError(path, f"unreadable safetensors file: {err}") from None
     missing, extra = sorted(set(expected) - set(tensors)), sorted(set(tensors) - set(expected))
     if missing or extra:
         raise SkillFileError(path, f"tensors differ from skill.yaml: missing {missing}, unexpected {extra}")
     for name, shape in expected.items():
-        if tuple(tensors[name].shape) != shape:
-            raise SkillFileError(path, f"tensor '{name}' has shape {list(tensors[name].shape)}, "
+        if tensors.shapes[name] != shape:
+            raise SkillFileError(path, f"tensor '{name}' has shape {list(tensors.shapes[name])}, "
                                        f"skill.yaml says {list(shape)} -- refused")
     return tensors
 
