@@ -4,6 +4,11 @@ the scripted expert, the evaluation's grasp ranking, and SB3's TD3 training one 
 
 from __future__ import annotations
 
+import os
+import subprocess
+import sys
+from pathlib import Path
+
 import gymnasium as gym
 import numpy as np
 import pytest
@@ -21,7 +26,63 @@ IDS = register_envs()
 
 def test_every_task_and_ablation_is_registered_with_a_versioned_id():
     assert len(IDS) == len(TASKS) * len(ABLATIONS)
-    assert env_id("open_door", "cip_bc") == "cip_tamp/open_door-cip_bc-v0" and "cip_tamp/open_door-cip_bc-v0" in IDS
+    assert env_id("open_door", "cip_bc") == "cip_tamp/open_door-cip_bc-v1" and "cip_tamp/open_door-cip_bc-v1" in IDS
+
+
+def test_the_time_limit_is_in_the_registration():
+    """``max_episode_steps`` is the env's own horizon: the task's, twice that from home (``e2e``)."""
+    assert gym.spec(env_id("door", "cip")).max_episode_steps == TASKS["door"].horizon
+    assert gym.spec(env_id("door", "e2e")).max_episode_steps == 2 * TASKS["door"].horizon
+
+
+def test_the_old_version_points_to_the_new_one():
+    """-v0 read actions in the robot base's axes; asking for it names the id to use instead."""
+    with pytest.raises(gym.error.DeprecatedEnv, match="cip_tamp/door-cip-v1"):
+        gym.make("cip_tamp/door-cip-v0")
+
+
+def _fresh_python(code: str) -> subprocess.CompletedProcess:
+    root = Path(__file__).resolve().parents[1]
+    env = {**os.environ, "PYTHONPATH": os.pathsep.join([str(root), os.environ.get("PYTHONPATH", "")])}
+    return subprocess.run([sys.executable, "-c", code], check=False, capture_output=True, text=True, env=env,
+                          timeout=120)
+
+
+@pytest.mark.slow
+def test_gymnasium_finds_the_ids_without_a_register_call():
+    """``module:id`` makes gymnasium import the learning module, and importing it registers every id."""
+    done = _fresh_python("import gymnasium as gym; env = gym.make('cip_tamp.learning:cip_tamp/slide-cip-v1'); "
+                         "print(type(env.unwrapped).__name__, env.spec.max_episode_steps); env.close(); "
+                         "print(gym.spec('cip_tamp/door-e2e-v1').id)")
+    assert done.returncode == 0, done.stderr
+    assert done.stdout.split() == ["CipEnv", str(TASKS["slide"].horizon), "cip_tamp/door-e2e-v1"]
+
+
+def test_rgb_array_render_is_a_camera_image_of_the_scene():
+    env = gym.make(env_id("door", "cip"), render_mode="rgb_array")
+    try:
+        assert env.metadata["render_modes"] == ["rgb_array"]
+        env.reset(seed=0)
+        before = env.render()
+        assert before.shape == (240, 320, 3) and before.dtype == np.uint8
+        assert before.std() > 5  # a scene, not a blank frame
+        pull = np.zeros(13, dtype=np.float32)
+        pull[[2, 8, 12]] = -1.0, 1.0, 1.0
+        for _ in range(10):
+            env.step(pull)
+        assert np.abs(env.render().astype(int) - before).sum() > 0  # the arm moved: the image follows
+    finally:
+        env.close()
+
+
+def test_without_a_render_mode_render_returns_none():
+    env = gym.make(env_id("slide", "cip"))
+    try:
+        env.reset(seed=0)
+        with pytest.warns(UserWarning, match="render_mode='rgb_array'"):
+            assert env.render() is None
+    finally:
+        env.close()
 
 
 def test_unknown_names_suggest_the_close_one():
@@ -34,9 +95,18 @@ def test_unknown_names_suggest_the_close_one():
 def test_gymnasium_env_checker_passes(eid):
     env = gym.make(eid)
     try:
-        check_env(env.unwrapped, skip_render_check=True)
+        check_env(env.unwrapped, skip_render_check=True)  # the render check makes a second env: see below
         obs, _ = env.reset(seed=3)
         assert env.observation_space.contains(obs) or np.all(np.isfinite(obs))
+    finally:
+        env.close()
+
+
+@pytest.mark.parametrize("eid", [env_id("door", "cip"), env_id("slide", "e2e")])
+def test_gymnasium_env_checker_passes_with_rendering(eid):
+    env = gym.make(eid, render_mode="rgb_array")
+    try:
+        check_env(env.unwrapped)  # also makes one env per declared render mode from the spec and renders it
     finally:
         env.close()
 
@@ -180,7 +250,7 @@ def test_a_grasp_start_is_rewarded_for_progress_alone_unless_shaping_is_asked_fo
 def test_stable_baselines3_td3_trains_one_of_our_envs(tmp_path):
     from stable_baselines3 import TD3 as SB3TD3
 
-    env = gym.make("cip_tamp/slide-cip-v0")
+    env = gym.make("cip_tamp/slide-cip-v1")
     try:
         model = SB3TD3("MlpPolicy", env, learning_starts=20, train_freq=1, batch_size=16, seed=0, verbose=0,
                        policy_kwargs={"net_arch": [32, 32]})

@@ -1,5 +1,8 @@
 """Learning CIP policies: the Gymnasium env family (task × ablation), TD3 with BC + Q-filter, scripted
-experts for demonstrations, the trainer (checkpoints, exact resume, metrics), skill export, plots, sweeps."""
+experts for demonstrations, the trainer (checkpoints, exact resume, metrics), skill export, plots, sweeps.
+
+Importing it registers the environments with Gymnasium; ``gymnasium.make("cip_tamp.learning:<id>")``
+imports it for you (Gymnasium >= 1.0 loads no plugin entry points, so there is no import-free way)."""
 
 from cip_tamp.learning.envs import ACTION_NAMES, OBSERVATION_NAMES, CipEnv, env_id, register_envs
 from cip_tamp.learning.experts import ArticulationExpert
@@ -9,6 +12,8 @@ from cip_tamp.learning.skill_io import MlpPolicy, bind_policy, save_trained_skil
 from cip_tamp.learning.tasks import ABLATIONS, TASKS, Ablation, Task, ablation, task
 from cip_tamp.learning.td3 import TD3, TD3Config, bc_loss, q_filter
 from cip_tamp.learning.trainer import RunState, TrainArgs, Trainer, evaluate, train
+
+register_envs()  # gymnasium.make("cip_tamp/<task>-<ablation>-v1") works once this module is imported
 
 __all__ = [
     "ABLATIONS", "ACTION_NAMES", "OBSERVATION_NAMES", "TASKS", "TD3", "Ablation", "ArticulationExpert", "Batch",

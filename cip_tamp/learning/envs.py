@@ -9,6 +9,11 @@ and the handle's position relative to the TCP (3, m). Action: the 13-D impedance
 20 Hz; an episode ends on β (success), on B (joint limit, contact lost, stuck -- terminated) or after ``Task.horizon`` steps (truncated, 5 s; twice
 that from home, where the arm must reach and grasp first).
 
+Registered as ``cip_tamp/<task>-<ablation>-v1`` when :mod:`cip_tamp.learning` is imported (or by
+``gymnasium.make("cip_tamp.learning:<id>")``, which imports it), with the horizon as ``max_episode_steps``.
+v1: actions are read in the hand's axes by default (v0 read them in the robot base's axes and is no
+longer registered). ``render_mode="rgb_array"``: :meth:`CipEnv.render` is a 320x240 overview camera image.
+
 Reset (``options`` may pin ``scene_seed``): a scene drawn from the domain, parts named in
 ``Task.preset_open`` set open, then the start: at home with the hand open (``e2e``), or at a grasp on the
 handle chosen uniformly or by the initiation set (UCB while ``learn_initiation``, else the grasp with
@@ -50,6 +55,7 @@ from cip_tamp.learning.tasks import ABLATIONS, TASKS, ablation, task
 from cip_tamp.motion import PlanningScene, load_profile
 from cip_tamp.scene import Link
 from cip_tamp.world import World
+from cip_tamp.world.recorder import overview_camera
 
 ACTION_NAMES: tuple[str, ...] = ("dx", "dy", "dz", "rx", "ry", "rz", "kpx", "kpy", "kpz", "krx", "kry", "krz",
                                  "gripper")
@@ -58,18 +64,30 @@ PRESET_FRACTION = 0.9  # where preset-open parts are put (above the 'open' predi
 HOME_HORIZON_FACTOR = 2  # a start at home must also reach and grasp: twice the steps (the expert needs ~55)
 ACTION_FRAME: ActionFrame = "tcp"  # what policies train in unless told otherwise (TrainArgs, SweepArgs too)
 SCENE_DRAWS = 20  # scene draws tried before giving up on finding a reachable grasp
+ENV_VERSION = 1  # bumped whenever an env's behaviour changes (v1: the hand's axes by default)
+RENDER_SIZE = (320, 240)  # width, height of render()'s image
 
 
 def env_id(task_name: str, ablation_name: str) -> str:
-    return f"cip_tamp/{task_name}-{ablation_name}-v0"
+    return f"cip_tamp/{task_name}-{ablation_name}-v{ENV_VERSION}"
+
+
+def episode_horizon(task_name: str, ablation_name: str) -> int:
+    """Control steps before an episode is truncated: the task's horizon, twice that from home."""
+    horizon = task(task_name).horizon
+    return HOME_HORIZON_FACTOR * horizon if ablation(ablation_name).start == "home" else horizon
 
 
 class CipEnv(gym.Env):
-    metadata: ClassVar[dict] = {"render_modes": []}
+    metadata: ClassVar[dict] = {"render_modes": ["rgb_array"], "render_fps": 20}  # fps: the 20 Hz control rate
 
     def __init__(self, task_name: str, ablation_name: str, start_mode: StartMode = "teleport",
                  reward_config: RewardConfig | None = None, learn_initiation: bool = True,
-                 robot: str = "panda", ucb_c: float = 1.0, action_frame: ActionFrame = ACTION_FRAME) -> None:
+                 robot: str = "panda", ucb_c: float = 1.0, action_frame: ActionFrame = ACTION_FRAME,
+                 render_mode: str | None = None) -> None:
+        if render_mode is not None and render_mode not in self.metadata["render_modes"]:
+            raise ValueError(f"render_mode {render_mode!r} is not supported; use 'rgb_array' or None")
+        self.render_mode = render_mode
         self.task, self.ablation = task(task_name), ablation(ablation_name)
         self.start_mode, self.learn_initiation = start_mode, learn_initiation
         self.reward_config = reward_config or RewardConfig()
@@ -82,7 +100,7 @@ class CipEnv(gym.Env):
         self.initiation = GraspInitiationSet(object_grasps(self._handle_link(), self.task.grasp_pitches), ucb_c)
         home = self.ablation.start == "home"
         self.shaped = home or self.reward_config.grasp_start_shaping  # Φ ≡ 0 otherwise (see rewards)
-        self.horizon = HOME_HORIZON_FACTOR * self.task.horizon if home else self.task.horizon
+        self.horizon = episode_horizon(task_name, ablation_name)
         never = self.horizon + 1  # e2e holds nothing at first: no contact-lost or stuck test
         self.failure = FailureConfig(timeout_steps=self.horizon,
                                      contact_lost_steps=never if home else FailureConfig.contact_lost_steps,
@@ -181,6 +199,14 @@ class CipEnv(gym.Env):
                 "interventions": self.loop.safety.counters.total}
         return self._observe(), float(r), bool(terminated), bool(truncated), info
 
+    def render(self) -> np.ndarray | None:
+        """The scene from the world's overview camera (``render_mode="rgb_array"``), else ``None``."""
+        if self.render_mode is None:
+            gym.logger.warn("render() without a render_mode returns nothing; make the env with "
+                            "render_mode='rgb_array'")
+            return None
+        return self.world.render(overview_camera(self.world, *RENDER_SIZE)).rgb
+
     def close(self) -> None:
         self.world.close()
 
@@ -197,7 +223,7 @@ class CipEnv(gym.Env):
 
 
 def register_envs() -> list[str]:
-    """Register every task × ablation under ``cip_tamp/<task>-<ablation>-v0``; returns the ids.
+    """Register every task × ablation under ``cip_tamp/<task>-<ablation>-v1``; returns the ids.
 
     Registered ``nondeterministic``: a seeded reset repeats exactly after the same history (the trainer
     rebuilds the env at each checkpoint, so resumed runs match), but not after a reset into another
@@ -208,7 +234,7 @@ def register_envs() -> list[str]:
         for a in ABLATIONS:
             eid = env_id(t, a)
             if eid not in gym.registry:
-                gym.register(eid, entry_point=CipEnv, nondeterministic=True,
+                gym.register(eid, entry_point=CipEnv, nondeterministic=True, max_episode_steps=episode_horizon(t, a),
                              kwargs={"task_name": t, "ablation_name": a})
             ids.append(eid)
     return ids
