@@ -19,6 +19,7 @@ import timeit
 
 import numpy as np
 
+from cip_tamp.cli.bench import import_failure
 from cip_tamp.control import ActionConfig, ControlLoop, decode_action
 from cip_tamp.control.osc import OSCLaw
 from cip_tamp.world import World
@@ -62,8 +63,8 @@ def _robosuite_rate(steps: int, repeats: int) -> tuple[float | None, str | None]
         import robosuite
         from robosuite.controllers import load_composite_controller_config
     except ImportError as err:
-        return None, (f"robosuite is not installed ({err}); see benchmarks/README.md "
-                      "(pip install mujoco==3.3.7, then pip install --no-deps robosuite==1.5.2)")
+        return None, (f"{import_failure('robosuite', err)}; see benchmarks/README.md "
+                      "(pip install -e '.[bench]', then pip install --no-deps robosuite==1.5.2)")
     try:
         env = robosuite.make(
             "Door", robots="Panda", controller_configs=load_composite_controller_config(controller="BASIC",

@@ -18,6 +18,7 @@ import time
 import numpy as np
 import pinocchio as pin
 
+from cip_tamp.cli.bench import import_failure
 from cip_tamp.learning.tasks import open_fraction
 from cip_tamp.motion import (
     MotionPlanningError,
@@ -75,7 +76,8 @@ def _pybullet_planning(transits: list[tuple[np.ndarray, np.ndarray, int, float]]
     try:
         import pybullet_planning as pp
     except ImportError as err:
-        return {"pybullet_planning_median_ms": None, "pybullet_planning_reason": f"not installed ({err})"}
+        return {"pybullet_planning_median_ms": None,
+                "pybullet_planning_reason": f"{import_failure('pybullet_planning', err)}; see benchmarks/README.md"}
     from cip_tamp.world import World
 
     times, solved = [], 0

@@ -16,6 +16,16 @@ from cip_tamp.errors import UnknownNameError
 from cip_tamp.paths import data_dir
 
 
+def import_failure(package: str, err: ImportError) -> str:
+    """Why an optional comparison ``package`` cannot be used, naming the module that failed to import:
+    a ``--no-deps`` install leaves the package present but its own dependencies missing."""
+    if isinstance(err, ModuleNotFoundError) and err.name == package:
+        return f"{package} not installed"
+    if isinstance(err, ModuleNotFoundError) and err.name:
+        return f"{package} not importable: No module named '{err.name}'"
+    return f"{package} not importable: {err}"
+
+
 def available() -> list[str]:
     return sorted(p.stem for p in data_dir("benchmarks").glob("*.py") if not p.stem.startswith("_"))
 
