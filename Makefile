@@ -24,7 +24,7 @@ test: setup
 	$(BIN)/pytest -q
 
 bench: setup
-	for b in world control motion grasps planning learning; do $(BIN)/cip-tamp bench $$b || exit 1; done
+	for b in world control motion grasps planning learning cli; do $(BIN)/cip-tamp bench $$b || exit 1; done
 
 clean:
 	rm -rf $(VENV) out

@@ -51,3 +51,19 @@ def test_robosuite_reason_without_robosuite_says_it_is_not_installed(tmp_path, m
     monkeypatch.setitem(sys.modules, "robosuite", None)
     _, reason = load_benchmark("control")._robosuite_rate(1, 1)
     assert reason.startswith("robosuite not installed"), reason
+
+
+@pytest.mark.slow
+def test_cli_benchmark_times_plan_and_help_as_processes():
+    figures = load_benchmark("cli").run(quick=True)
+    assert figures["repeats"] == 1
+    assert figures["plan_median_s"] > figures["plan_planning_s"] > 0  # the whole process, planning inside it
+    assert figures["help_median_s"] > 0 and figures["help_cpu_median_s"] > 0 and figures["plan_cpu_median_s"] > 0
+
+
+def test_cli_benchmark_is_listed_and_in_the_bench_loop():
+    from cip_tamp.cli.bench import available
+
+    assert "cli" in available()
+    bench_line = next(line for line in (ROOT / "Makefile").read_text().splitlines() if "cip-tamp bench" in line)
+    assert " cli;" in bench_line or " cli " in bench_line
