@@ -50,3 +50,32 @@ def test_plan_does_not_import_torch(skills):
     done = _python("-c", check, "plan", "--domain", "kitchen", "--goal", "(open drawer1)", "--skills", str(skills))
     assert done.returncode == 0, done.stderr
     assert done.stderr.splitlines()[-1] == "False", "plan imported torch"
+
+
+def _modules_after(*argv: str) -> tuple[int, set[str]]:
+    """Exit code of ``cip-tamp ARGV`` in a fresh process, and which heavy packages it imported."""
+    check = ("import sys; from cip_tamp.cli.main import main; code = main(sys.argv[1:]); "
+             "print(*sorted(m for m in ('torch', 'unified_planning', 'pybullet') if m in sys.modules), "
+             "file=sys.stderr); sys.exit(code)")
+    done = _python("-c", check, *argv)
+    return done.returncode, set(done.stderr.splitlines()[-1].split())
+
+
+def test_skills_list_does_not_import_the_planner(skills):
+    """Listing skills reads folders: no unified-planning (its engine stack is most of plan's start-up)."""
+    code, heavy = _modules_after("skills", "--skills", str(skills), "list")
+    assert code == 0 and heavy == set()
+
+
+def test_a_malformed_goal_is_refused_before_the_planner_is_imported(skills):
+    code, heavy = _modules_after("plan", "--domain", "kitchen", "--goal", "(open drawer1", "--skills", str(skills))
+    assert code == 2 and heavy == set()
+
+
+def test_every_lazy_tamp_name_resolves():
+    from cip_tamp import tamp
+
+    assert sorted(tamp.__all__) == sorted(tamp._MODULE_OF)
+    assert all(getattr(tamp, name).__name__ == name for name in tamp.__all__)
+    with pytest.raises(AttributeError, match="no attribute 'plan_tsk'"):
+        tamp.plan_tsk  # noqa: B018

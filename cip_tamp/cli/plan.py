@@ -13,9 +13,6 @@ import sys
 from pathlib import Path
 
 from cip_tamp.cli.goal_args import add_goal_arguments, resolve_goal
-from cip_tamp.scene.domain import load_domain
-from cip_tamp.tamp import SkillLibrary, load_planning_domain, load_task_profile, plan_task
-from cip_tamp.tamp.scene_view import SceneView
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -28,6 +25,11 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 def run(args: argparse.Namespace) -> int:
     domain_name, _, goal = resolve_goal(args)
+    # Imported once the goal parses: the scene and the planner (unified-planning) are most of the start-up.
+    from cip_tamp.scene.domain import load_domain
+    from cip_tamp.tamp import SkillLibrary, load_planning_domain, load_task_profile, plan_task
+    from cip_tamp.tamp.scene_view import SceneView
+
     scene_domain = load_domain(domain_name)
     world = SceneView(scene_domain, scene_domain.sample_scene(args.seed))
     plan = plan_task(load_planning_domain(domain_name), SkillLibrary.load(args.skills), world, goal,

@@ -1,23 +1,39 @@
-"""Task planning over skills: the skill library, the PDDL domain, grounding from the world, planning."""
+"""Task planning over skills: the skill library, the PDDL domain, grounding from the world, planning.
 
-from cip_tamp.tamp.domain import PlanningDomain, PredicateTest, load_planning_domain
-from cip_tamp.tamp.goals import GoalError, parse_goal, read_problem_file
-from cip_tamp.tamp.grounding import ArticulatedObject, GroundedState, WorldSnapshot, WorldView, ground
-from cip_tamp.tamp.library import DuplicateSkillError, SkillLibrary
-from cip_tamp.tamp.planner import (
-    MissingSkillError,
-    Plan,
-    PlanningError,
-    PlanStep,
-    TaskPlannerProfile,
-    UnreachableGoalError,
-    load_task_profile,
-    plan_task,
-)
+Each name is imported from its module when first used (PEP 562 ``__getattr__``): the skill library
+and goal parsing need no unified-planning, whose engines (and their ConfigSpace -> scipy.stats) are most
+of a command's start-up, so ``cip-tamp skills`` and a refused goal never import them; planning does.
+"""
 
-__all__ = [
+from __future__ import annotations
+
+import importlib
+from typing import Any
+
+_MODULE_OF = {
+    **dict.fromkeys(("PlanningDomain", "PredicateTest", "load_planning_domain"), "domain"),
+    **dict.fromkeys(("GoalError", "parse_goal", "read_problem_file"), "goals"),
+    **dict.fromkeys(("ArticulatedObject", "GroundedState", "WorldSnapshot", "WorldView", "ground"), "grounding"),
+    **dict.fromkeys(("DuplicateSkillError", "SkillLibrary"), "library"),
+    **dict.fromkeys(("MissingSkillError", "Plan", "PlanningError", "PlanStep", "TaskPlannerProfile",
+                     "UnreachableGoalError", "load_task_profile", "plan_task"), "planner"),
+}
+
+__all__ = [  # the keys of _MODULE_OF (a test checks)
     "ArticulatedObject", "DuplicateSkillError", "GoalError", "GroundedState", "MissingSkillError", "Plan",
     "PlanStep", "PlanningDomain", "PlanningError", "PredicateTest", "SkillLibrary", "TaskPlannerProfile",
     "UnreachableGoalError", "WorldSnapshot", "WorldView", "ground", "load_planning_domain",
     "load_task_profile", "parse_goal", "plan_task", "read_problem_file",
 ]
+
+
+def __getattr__(name: str) -> Any:
+    if name not in _MODULE_OF:
+        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+    value = getattr(importlib.import_module(f"{__name__}.{_MODULE_OF[name]}"), name)
+    globals()[name] = value  # looked up once
+    return value
+
+
+def __dir__() -> list[str]:
+    return sorted(set(globals()) | set(__all__))
