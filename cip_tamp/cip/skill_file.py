@@ -33,9 +33,10 @@ from cip_tamp.cip.file_check import (
 )
 from cip_tamp.cip.interface import InitiationSet, Policy
 from cip_tamp.cip.spec import FileEntry, SkillFiles, SkillSpec
+from cip_tamp.cip.weights import TensorWeights
 from cip_tamp.schema import from_dict, load_yaml, to_dict
 
-if TYPE_CHECKING:  # torch is imported only when weights are read or written (planning never needs it)
+if TYPE_CHECKING:  # torch is imported only when weights are written or used; reading them needs none
     import torch
 
 SKILL_YAML = "skill.yaml"
@@ -47,12 +48,12 @@ INITIATION_FILE = "initiation.json"
 class Skill:
     """A skill loaded from disk; satisfies :class:`~cip_tamp.cip.interface.CIP`.
 
-    ``weights`` is the policy's state dict as saved; ``policy`` stays ``None`` until the learning layer
-    binds a network to it (``dataclasses.replace(skill, policy=...)``).
+    ``weights`` is the policy's state dict as saved (torch tensors made on first access); ``policy`` stays
+    ``None`` until the learning layer binds a network to it (``dataclasses.replace(skill, policy=...)``).
     """
 
     spec: SkillSpec
-    weights: dict[str, torch.Tensor] | None = None
+    weights: Mapping[str, torch.Tensor] | None = None
     initiation_data: dict[str, Any] | None = None
     root: Path | None = None
     policy: Policy | None = None
@@ -128,13 +129,12 @@ def _checked_initiation(folder: Path, entry: FileEntry, limits: FileLimits) -> d
     return initiation
 
 
-def _load_weights(path: Path, data: bytes) -> dict[str, torch.Tensor]:
-    """The tensors of a file :func:`check_safetensors` has passed (so names and shapes are skill.yaml's)."""
-    from safetensors import SafetensorError
-    from safetensors.torch import load as load_safetensors
+def _load_weights(path: Path, data: bytes) -> TensorWeights:
+    """The tensors of a file :func:`check_safetensors` has passed (so names and shapes are skill.yaml's),
+    parsed by safetensors without torch: torch tensors are made when the weights are first used."""
     try:
-        return load_safetensors(data)
-    except SafetensorError as err:
+        return TensorWeights(data)
+    except ValueError as err:
         raise SkillFileError(path, f"unreadable safetensors file: {err}") from None
 
 
