@@ -42,9 +42,6 @@ class SimObject:
                        for j in art.movable_joints]
         for d in self.drives:
             d.reset()
-        # Only a catch switches mode as its joint moves; a friction-only drive is set once by reset()
-        # and its update() is a no-op from then on, so the physics loop skips it.
-        self._switching = [d for d in self.drives if d.catch is not None]
 
     @property
     def name(self) -> str:
@@ -86,5 +83,5 @@ class SimObject:
         return pb_to_se3(state[4], state[5])
 
     def update_drives(self) -> None:
-        for d in self._switching:
+        for d in self.drives:
             d.update()
