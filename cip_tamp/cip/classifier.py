@@ -22,11 +22,16 @@ from cip_tamp.schema import require
 @dataclass(frozen=True)
 class ClassifierConfig:
     prior_precision: float = 1.0  # Gaussian prior on the weights of standardised features
+    # A weak but proper prior on the bias (sd 10 in logit): outcomes of one class only (12 of 12 hold
+    # trials held) give a finite fit, ~0.85 near them, instead of none at all (0.5 everywhere); weak
+    # enough that two-class fits barely move (the shipped skills rank their grasps as before).
+    bias_precision: float = 0.01
     iterations: int = 50
     tolerance: float = 1e-8
 
     def __post_init__(self) -> None:
         require(self.prior_precision > 0, "prior_precision", "expected a positive precision")
+        require(self.bias_precision > 0, "bias_precision", "expected a positive precision")
         require(self.iterations >= 1, "iterations", "expected at least 1")
 
 
@@ -53,14 +58,14 @@ class GraspClassifier:
         return np.column_stack([np.ones(len(Z)), Z, Z**2])
 
     def fit(self, X: np.ndarray, y: np.ndarray) -> GraspClassifier:
-        """MAP weights and their Laplace covariance; needs at least one success and one failure."""
+        """MAP weights and their Laplace covariance (with no rows: stay at the prior)."""
         X, y = np.asarray(X, dtype=float), np.asarray(y, dtype=float)
-        if len(X) == 0 or y.min() == y.max():
-            return self  # one class only: nothing to separate, stay at the prior
+        if len(X) == 0:
+            return self
         self.mean, self.scale = X.mean(axis=0), X.std(axis=0) + 1e-9
         Phi = self._design(X)
         prior = np.full(Phi.shape[1], self.config.prior_precision)
-        prior[0] = 1e-6  # the bias is free
+        prior[0] = self.config.bias_precision
         w = np.zeros(Phi.shape[1])
         for _ in range(self.config.iterations):
             p = _sigmoid(Phi @ w)

@@ -1,7 +1,8 @@
 """``cip-tamp grasps --domain door --out grasps.png``: perceive a part, find reachable grasps, draw them.
 
 Colours are a skill's learned I(g) with ``--skill``; otherwise P(hold) learned from ``--trials`` hold
-trials in PyBullet (arm at the IK solution, Γ closed, a short pull). Grey: perceived but unreachable.
+trials in PyBullet (arm at the IK solution, Γ closed, a short pull), the tried grasps marked by outcome.
+Grey: perceived but unreachable. A legend names every kind of mark.
 """
 
 from __future__ import annotations
@@ -46,11 +47,12 @@ def run(args: argparse.Namespace) -> int:
             if data is None:
                 raise CipTampError(f"{args.skill}: the skill has no initiation data")
             probabilities = GraspInitiationSet.from_dict(data).probabilities(feature_matrix(grasps))
-            label, note = "I(g)", f"I(g) of {args.skill.name}"
+            label, note, tried = "I(g)", f"I(g) of {args.skill.name}", {}
         else:
             iset, trials = learn_from_trials(ControlLoop(world), part, search, args.trials)
             probabilities = iset.grasp_probabilities()
             held = sum(t.held for t in trials)
+            tried = {i: t.held for i, t in enumerate(trials)}  # the first len(trials) reachable grasps
             label, note = "P(hold)", f"P(hold) from {len(trials)} PyBullet hold trials ({held} held)"
             print(f"hold trials: {held}/{len(trials)} held")
         reachable = {r.index for r in search.reachable}
@@ -58,7 +60,7 @@ def run(args: argparse.Namespace) -> int:
         title = (f"{args.domain} seed {args.seed}, {part}: {len(search.reachable)} reachable of "
                  f"{len(search.grasps)} perceived, {search.sampled} sampled; {note}")
         plot_grasps(args.out, search.cloud, [r.X_WG for r in search.reachable], probabilities,
-                    gripper_model(world.robot.spec), title, others, label)
+                    gripper_model(world.robot.spec), title, others, label, tried)
     print(f"{len(search.reachable)} reachable grasps of {search.sampled} sampled "
           f"({search.seconds:.2f} s); rejected {search.rejected}; wrote {args.out}")
     return 0
