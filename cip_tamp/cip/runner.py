@@ -56,6 +56,7 @@ class PolicyPhase:
         self.termination.reset()
         self._held = self.held()
         world = self.loop.world
+        world.activity.phase, world.activity.part = "policy", self.part
         self.mirrored = grip_mirrored(world.proprioception().X_WT.rotation,
                                       world.link_pose(self.object.name, self.part_spec.handle_link).rotation)
 

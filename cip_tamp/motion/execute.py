@@ -36,6 +36,7 @@ def sync_from_world(scene: PlanningScene, world: World) -> None:
 def execute(loop: ControlLoop, trajectory: Trajectory, phase: str, settle: float = 0.2) -> ExecutionReport:
     """Track ``trajectory`` from the arm's current state; ``settle`` s of holding the end are added."""
     world = loop.world
+    world.activity.phase = phase
     dt, chunk = world.dt, world.config.substeps * world.dt
     end = trajectory.duration + settle
     errors, touches, t = [], set(), 0.0

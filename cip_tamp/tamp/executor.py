@@ -159,7 +159,7 @@ class Executor:
         t1 = time.perf_counter()
         self._record(execute_head(self.loop, head))
         self._last_tail = None  # the arm has left where that tail's retreat ended
-        attempt.phase = "grasp"
+        attempt.phase = self.world.activity.phase = "grasp"
         close = np.zeros(13)
         close[12] = 1.0
         for _ in range(self.config.close_steps):
@@ -271,6 +271,7 @@ class Executor:
         report = StepReport(str(step))
         skill = _bound(self.library.get(step.skill))
         part = step.binding[skill.spec.success.object]
+        self.world.activity.step, self.world.activity.part = str(step), part  # a recording's caption and camera
         tried: set[tuple] = set()
         executed, looked_from_home = 0, False
         while executed < self.config.max_grasps and len(report.attempts) < self.config.max_candidates:

@@ -44,6 +44,6 @@ def execute_goal(request: RunRequest, on_step: Callable[[StepReport], None] | No
             report = executor.run(request.goal_text, request.goal, on_step)
     if request.out is not None:
         report.save(Path(request.out) / "report.json")
-        if recorder is not None and recorder.frames:
+        if recorder is not None and recorder.count:
             recorder.save(Path(request.out) / "run.gif")
     return report

@@ -39,10 +39,23 @@ class RGBD(NamedTuple):
     points: np.ndarray  # (H, W, 3) world coordinates of every pixel
 
 
-def render(client: int, cam: CameraSpec) -> RGBD:
+def _matrices(client: int, cam: CameraSpec) -> tuple[list[float], list[float]]:
     view = p.computeViewMatrix(cam.eye, cam.target, cam.up, physicsClientId=client)
     proj = p.computeProjectionMatrixFOV(cam.fov_deg, cam.width / cam.height, cam.near, cam.far,
                                         physicsClientId=client)
+    return view, proj
+
+
+def unproject(cam: CameraSpec, view, proj, depth: np.ndarray) -> np.ndarray:
+    """World coordinates (H, W, 3) of every pixel at its depth-buffer value (1: the far plane)."""
+    PV = np.reshape(proj, (4, 4), order="F") @ np.reshape(view, (4, 4), order="F")
+    u, v = np.meshgrid(2 * np.arange(cam.width) / cam.width - 1, 1 - 2 * (np.arange(cam.height) + 1) / cam.height)
+    P = np.stack([u, v, 2 * depth - 1, np.ones_like(depth)], -1).reshape(-1, 4) @ np.linalg.inv(PV).T
+    return (P[:, :3] / P[:, 3:]).reshape(cam.height, cam.width, 3)
+
+
+def render(client: int, cam: CameraSpec) -> RGBD:
+    view, proj = _matrices(client, cam)
     _, _, rgb, depth, seg = p.getCameraImage(cam.width, cam.height, view, proj, renderer=p.ER_TINY_RENDERER,
                                              flags=p.ER_SEGMENTATION_MASK_OBJECT_AND_LINKINDEX,
                                              physicsClientId=client)
@@ -51,11 +64,29 @@ def render(client: int, cam: CameraSpec) -> RGBD:
     seg = np.reshape(seg, (cam.height, cam.width)).astype(np.int64)
     body = np.where(seg >= 0, seg & 0xFFFFFF, -1)
     link = np.where(seg >= 0, (seg >> 24) - 1, -1)
-    PV = np.reshape(proj, (4, 4), order="F") @ np.reshape(view, (4, 4), order="F")
-    u, v = np.meshgrid(2 * np.arange(cam.width) / cam.width - 1, 1 - 2 * (np.arange(cam.height) + 1) / cam.height)
-    P = np.stack([u, v, 2 * depth - 1, np.ones_like(depth)], -1).reshape(-1, 4) @ np.linalg.inv(PV).T
-    points = (P[:, :3] / P[:, 3:]).reshape(cam.height, cam.width, 3)
-    return RGBD(rgb, depth, body, link, points)
+    return RGBD(rgb, depth, body, link, unproject(cam, view, proj, depth))
+
+
+def render_picture(client: int, cam: CameraSpec) -> tuple[np.ndarray, np.ndarray]:
+    """Colour (H, W, 3) and depth buffer only (a recorder's frame): no segmentation, no unprojection.
+    Where nothing was hit the depth is 1."""
+    view, proj = _matrices(client, cam)
+    _, _, rgb, depth, _ = p.getCameraImage(cam.width, cam.height, view, proj, renderer=p.ER_TINY_RENDERER,
+                                           flags=p.ER_NO_SEGMENTATION_MASK, physicsClientId=client)
+    rgb = np.reshape(rgb, (cam.height, cam.width, 4))[..., :3].astype(np.uint8)
+    return rgb, np.reshape(depth, (cam.height, cam.width))
+
+
+def pixel_rays(cam: CameraSpec) -> np.ndarray:
+    """World directions (H, W, 3) of the rays through the pixel centres (not normalised)."""
+    eye, target, up = (np.asarray(v, dtype=float) for v in (cam.eye, cam.target, cam.up))
+    forward = (target - eye) / np.linalg.norm(target - eye)
+    right = np.cross(forward, up)
+    right /= np.linalg.norm(right)
+    tan_y = np.tan(np.radians(cam.fov_deg) / 2)  # PyBullet's field of view is the vertical one
+    x = (2 * (np.arange(cam.width) + 0.5) / cam.width - 1) * tan_y * cam.width / cam.height
+    y = (1 - 2 * (np.arange(cam.height) + 0.5) / cam.height) * tan_y
+    return forward + x[None, :, None] * right + y[:, None, None] * np.cross(right, forward)
 
 
 def link_cloud(images: list[RGBD], body: int, link: int) -> np.ndarray:

@@ -69,6 +69,15 @@ class SimRobot:
         q, dq, _, _ = zip(*p.getJointStates(self.body, self.arm, physicsClientId=self.client))
         return np.array(q), np.array(dq)
 
+    def joint_positions(self) -> list[float]:
+        """Arm then finger joint positions (what a copy of the robot needs to look the same)."""
+        return [s[0] for s in p.getJointStates(self.body, self.arm + self.fingers, physicsClientId=self.client)]
+
+    def pose(self, positions: list[float]) -> None:
+        """Teleport arm and fingers to :meth:`joint_positions`' values (no physics: a picture's copy)."""
+        for j, q in zip(self.arm + self.fingers, positions, strict=True):
+            p.resetJointState(self.body, j, q, physicsClientId=self.client)
+
     def gripper_width(self) -> float:
         return float(sum(s[0] for s in p.getJointStates(self.body, self.fingers, physicsClientId=self.client)))
 

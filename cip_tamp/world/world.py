@@ -69,6 +69,16 @@ class Observation(NamedTuple):
     parts: dict[str, tuple[float, float]]  # part name → (joint position, velocity)
 
 
+@dataclass
+class Activity:
+    """What the layers above are doing right now, told to the world for observers (a recorder's caption
+    and camera); the physics ignores it. Why here: the world is the one object every layer shares."""
+
+    step: str = ""  # the plan step being executed, e.g. "open_door door1"
+    phase: str = ""  # transit, approach, grasp, policy, open, retreat, ...
+    part: str | None = None  # the part being worked (a camera looks at its handle)
+
+
 class Contact(NamedTuple):
     robot_link: str
     object: str
@@ -91,6 +101,7 @@ class World:
         self.tactile_sensor = TactileSensor(self.client, self.robot.body, self.robot.pads, config.taxels)
         self.objects: dict[str, SimObject] = {}
         self.observers: list[Callable[[World], None]] = []  # called after every step_physics (e.g. a recorder)
+        self.activity = Activity()
         self.reset(scene=scene, seed=scene.seed)
 
     @classmethod
