@@ -1,12 +1,18 @@
-"""World figures: physics and control throughput in the kitchen, scene load time, camera timing.
+"""World figures: physics and control throughput in the kitchen, scene load time, camera timing, and
+what recording a run costs.
 
 One control step = ``physics_hz / control_hz`` physics steps with the arm held by gravity compensation
 plus joint PD (recomputed with pinocchio every physics step) and then every sensor but the cameras.
+``record_ratio``: wall time of the kitchen's ``(open drawer1)`` run with ``--record`` (GIF written) over
+the same run without, the worst of seeds 0-2; per seed also the ratio of CPU times (steadier on a busy
+machine). Quick mode skips these runs (seconds each).
 """
 
 from __future__ import annotations
 
+import tempfile
 import time
+from pathlib import Path
 
 import numpy as np
 
@@ -28,6 +34,33 @@ def _median_s(fn, n: int) -> float:
         fn()
         times.append(time.perf_counter() - start)
     return float(np.median(times))
+
+
+def _run_s(seed: int, record: bool) -> tuple[float, float, bool]:
+    """Wall and CPU seconds to execute the kitchen goal (and write its outputs), and whether it was reached."""
+    from cip_tamp.tamp.goals import parse_goal
+    from cip_tamp.tamp.library import SkillLibrary
+    from cip_tamp.tamp.session import RunRequest, execute_goal
+
+    library = SkillLibrary.load(None)
+    with tempfile.TemporaryDirectory() as out:
+        request = RunRequest("kitchen", "(open drawer1)", parse_goal("(open drawer1)"), seed, out=Path(out),
+                             record=record)
+        start, cpu = time.perf_counter(), time.process_time()
+        report = execute_goal(request, library=library)
+        return time.perf_counter() - start, time.process_time() - cpu, bool(report.success)
+
+
+def record_figures(seeds: list[int]) -> dict:
+    ratios = {}
+    for seed in seeds:
+        plain, plain_cpu, ok = _run_s(seed, record=False)
+        recorded, recorded_cpu, ok_recorded = _run_s(seed, record=True)
+        ratios[f"seed_{seed}"] = {"run_s": round(plain, 2), "recorded_s": round(recorded, 2),
+                                  "ratio": round(recorded / plain, 2), "cpu_ratio": round(recorded_cpu / plain_cpu, 2),
+                                  "reached": ok and ok_recorded}
+    worst = max((r["ratio"] for r in ratios.values()), default=None)
+    return {"record_ratio": worst, "record_runs": ratios}
 
 
 def run(quick: bool = False) -> dict:
@@ -72,6 +105,7 @@ def run(quick: bool = False) -> dict:
         "camera_160x120_s": render,
         "point_cloud_2_views_s": cloud,
         "camera_640x480_s": render_big,
+        **(record_figures([]) if quick else record_figures([0, 1, 2])),
     }
 
 
