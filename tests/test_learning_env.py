@@ -58,6 +58,21 @@ def test_gymnasium_finds_the_ids_without_a_register_call():
     assert done.stdout.split() == ["CipEnv", str(TASKS["slide"].horizon), "cip_tamp/door-e2e-v1"]
 
 
+@pytest.mark.slow
+def test_gymnasium_make_works_after_import_cip_tamp():
+    """The usual order of a Gymnasium program: ``import gymnasium``, then the package that brings envs."""
+    done = _fresh_python("import gymnasium as gym; import cip_tamp; env = gym.make('cip_tamp/slide-cip-v1'); "
+                         "print(env.spec.max_episode_steps); env.close()")
+    assert done.returncode == 0, done.stderr
+    assert done.stdout.split() == [str(TASKS["slide"].horizon)]
+
+
+def test_importing_cip_tamp_alone_imports_neither_gymnasium_nor_learning():
+    done = _fresh_python("import sys, cip_tamp; print('gymnasium' in sys.modules, 'cip_tamp.learning' in sys.modules)")
+    assert done.returncode == 0, done.stderr
+    assert done.stdout.split() == ["False", "False"]
+
+
 def test_rgb_array_render_is_a_camera_image_of_the_scene():
     env = gym.make(env_id("door", "cip"), render_mode="rgb_array")
     try:

@@ -1,7 +1,8 @@
 """Learning CIP policies: the Gymnasium env family (task × ablation), TD3 with BC + Q-filter, scripted
 experts for demonstrations, the trainer (checkpoints, exact resume, metrics), skill export, plots, sweeps.
 
-Importing it registers the environments with Gymnasium; ``gymnasium.make("cip_tamp.learning:<id>")``
+Importing it registers the environments with Gymnasium (as does ``import cip_tamp`` after ``import gymnasium``);
+``gymnasium.make("cip_tamp.learning:<id>")``
 imports it for you (Gymnasium >= 1.0 loads no plugin entry points, so there is no import-free way)."""
 
 from cip_tamp.learning.envs import ACTION_NAMES, OBSERVATION_NAMES, CipEnv, env_id, register_envs
