@@ -255,17 +255,11 @@ def test_task_profile(tmp_path):
 
 
 def test_falls_back_to_pyperplan_when_fast_downward_is_missing(kitchen, library, monkeypatch):
-    from unified_planning.exceptions import UPNoRequestedEngineAvailableException
-    from unified_planning.shortcuts import get_environment
+    from cip_tamp.tamp import fast_downward
 
-    factory = get_environment().factory
-    real = factory.engine
+    def driver():
+        raise fast_downward.FastDownwardMissing("the up_fast_downward package is not installed")
 
-    def engine(name):
-        if name == "fast-downward":
-            raise UPNoRequestedEngineAvailableException(name)
-        return real(name)
-
-    monkeypatch.setattr(factory, "engine", engine)
+    monkeypatch.setattr(fast_downward, "driver", driver)
     plan = plan_task(kitchen, library, world(), parse_goal("(open drawer1)"))
     assert plan.engine == "pyperplan" and steps(plan) == ["open_door door1", "open_drawer drawer1"]

@@ -31,72 +31,13 @@ from unified_planning.shortcuts import (
 )
 
 from cip_tamp.cip.interface import CIP
-from cip_tamp.errors import UnknownNameError
 from cip_tamp.pddl import ROOT_TYPE, Atom, Formula, FormulaFold, Quantified
-from cip_tamp.tamp.domain import PlanningDomain, PlanningDomainError
+from cip_tamp.tamp.checks import TypeMismatchError, require_declared_type
+from cip_tamp.tamp.domain import PlanningDomain
 from cip_tamp.tamp.grounding import GroundedState
 
 get_environment().credits_stream = None  # unified-planning would print a banner on stdout
-
-
-class TypeMismatchError(PlanningDomainError):
-    """An object or variable of the wrong type in a predicate."""
-
-
-class _Check(FormulaFold[None, Mapping[str, str]]):
-    """Names and types of one formula; the environment maps bound variables (without ``?``) to types."""
-
-    def __init__(self, domain: PlanningDomain, objects: Mapping[str, str], where: str) -> None:
-        self.domain, self.objects, self.where = domain, objects, where
-
-    def atom(self, atom: Atom, env: Mapping[str, str]) -> None:
-        self.domain.check_predicate(atom.predicate, len(atom.args))
-        for arg, (param, param_type) in zip(atom.args, self.domain.predicates[atom.predicate]):
-            if arg.startswith("?"):
-                if arg[1:] not in env:
-                    raise UnknownNameError(f"variable in {self.where}", arg, [f"?{v}" for v in env])
-                arg_type = env[arg[1:]]
-            elif arg in self.objects:
-                arg_type = self.objects[arg]
-            else:
-                raise UnknownNameError(f"object in {self.where}", arg, list(self.objects))
-            if not self.domain.is_a(arg_type, param_type):
-                raise TypeMismatchError(self.where, f"in {atom}: '{arg}' is a {arg_type}, but ?{param} of "
-                                                    f"'{atom.predicate}' must be a {param_type}")
-
-    def negate(self, value: None) -> None:
-        return None
-
-    def conjoin(self, values: list[None]) -> None:
-        return None
-
-    disjoin = conjoin
-
-    def quantify(self, formula: Quantified, env: Mapping[str, str], body: Callable[[Mapping[str, str]], None]) -> None:
-        for _, type_name in formula.variables:
-            self.domain.check_type(type_name)
-        body({**env, **dict(formula.variables)})
-
-
-def check_formula(formula: Formula, domain: PlanningDomain, objects: Mapping[str, str],
-                  variables: Mapping[str, str], where: str) -> None:
-    """Every predicate known with its arity, every argument a bound variable or a known object of the
-    right type. ``variables`` maps names without ``?`` to types; ``where`` names the source."""
-    _Check(domain, objects, where)(formula, variables)
-
-
-def check_skill(skill: CIP, domain: PlanningDomain) -> None:
-    """The skill's PDDL action uses only this domain's types and predicates."""
-    action = skill.spec.pddl
-    for type_name in action.parameters.values():
-        domain.check_type(type_name)
-    where = f"skill '{skill.spec.name}'"
-    for formula in (*action.preconditions, *action.add_atoms, *action.delete_atoms):
-        check_formula(formula, domain, {}, action.parameters, where)
-    static = domain.static_predicates & {a.predicate for a in (*action.add_atoms, *action.delete_atoms)}
-    if static:
-        raise PlanningDomainError(where, f"changes static predicate(s) {sorted(static)}, which the world "
-                                         "only lists; a skill may change joint predicates only")
+__all__ = ["TypeMismatchError", "build_problem"]  # the checks moved to cip_tamp.tamp.checks; the error stays here too
 
 
 UpEnv = Mapping[str, upm.FNode | upm.Parameter | upm.Variable]
@@ -115,10 +56,7 @@ class _Compiler(FormulaFold[upm.FNode, UpEnv]):
         self.objects = {name: Object(name, self._type(t)) for name, t in objects.items()}
 
     def _type(self, name: str) -> upm.Type:
-        if name == ROOT_TYPE:
-            raise PlanningDomainError(self.domain.source, "declare a type for every parameter instead of "
-                                                          "the bare 'object'")
-        if name not in self.types:
+        if require_declared_type(self.domain, name) not in self.types:
             parent = self.domain.types[name]
             self.types[name] = UserType(name, None if parent == ROOT_TYPE else self._type(parent))
         return self.types[name]

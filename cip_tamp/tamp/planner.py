@@ -1,41 +1,34 @@
-"""Task planning: ground the world, check the goal, compile the skills, and solve with unified-planning.
+"""Task planning: ground the world, check the goal, compile the skills, and solve.
 
-Engines are tried in the order the profile (``planner/task.yaml``) lists -- Fast Downward first,
-pyperplan as the fallback. An engine that cannot read the problem's features (pyperplan has no
-quantifiers or negative conditions) gets it compiled down first; an engine that is missing, errors
-or times out hands over to the next. "No plan" is always explained: a missing skill, which goal facts
-no skill sequence reaches, that the goal contradicts itself, or (if each fact is reachable alone)
-that they are not reachable together.
+Engines are tried in the order the profile (``planner/task.yaml``) lists -- Fast Downward first (run as
+a program on PDDL text, :mod:`cip_tamp.tamp.fast_downward`), pyperplan as the fallback (through
+unified-planning, :mod:`cip_tamp.tamp.up_engines`, which compiles the problem down for it); an engine
+that is missing, errors or times out hands over to the next. "No plan" is always explained: a missing
+skill, which goal facts no skill sequence reaches, that the goal contradicts itself, or (if each fact is
+reachable alone) that they are not reachable together.
 """
 
 from __future__ import annotations
 
 import time
-import warnings
 from collections.abc import Iterable, Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Literal
-
-from unified_planning.engines import CompilationKind, PlanGenerationResultStatus
-from unified_planning.engines.results import POSITIVE_OUTCOMES
-from unified_planning.exceptions import UPException
-from unified_planning.shortcuts import And, Compiler, OneshotPlanner, get_environment
 
 from cip_tamp.cip.interface import CIP
 from cip_tamp.errors import CipTampError
 from cip_tamp.paths import data_dir
 from cip_tamp.pddl import Formula
 from cip_tamp.schema import load_yaml, require
-from cip_tamp.tamp.compile import build_problem, check_formula, check_skill
+from cip_tamp.tamp import fast_downward
+from cip_tamp.tamp.answer import EngineAnswer
+from cip_tamp.tamp.checks import check_formula, check_skill, contradicts_itself
 from cip_tamp.tamp.domain import PlanningDomain
 from cip_tamp.tamp.grounding import GroundedState, WorldView, ground
 from cip_tamp.tamp.reachability import skills_adding, unreachable_goals
 
 Engine = Literal["fast-downward", "fast-downward-opt", "pyperplan", "pyperplan-opt"]
-# What a STRIPS-only engine needs removed, in an order in which each step's output suits the next.
-_DOWN_TO_STRIPS = (CompilationKind.QUANTIFIERS_REMOVING, CompilationKind.CONDITIONAL_EFFECTS_REMOVING,
-                   CompilationKind.DISJUNCTIVE_CONDITIONS_REMOVING, CompilationKind.NEGATIVE_CONDITIONS_REMOVING)
 
 
 @dataclass(frozen=True)
@@ -124,32 +117,14 @@ def _explain_unreachable(domain: PlanningDomain, skills: list[CIP], state: Groun
                                       f"with skills {names}")
 
 
-def _solve_with(engine: str, problem, timeout_s: float):
-    """One engine's attempt; returns (plan or None, outcome text, proven unsolvable)."""
-    factory = get_environment().factory
-    try:
-        supported = factory.engine(engine).supports(problem.kind)
-    except UPException as err:
-        return None, f"{engine}: not available ({type(err).__name__})", False
-    compiled = None
-    if not supported:
-        with Compiler(problem_kind=problem.kind, compilation_kinds=list(_DOWN_TO_STRIPS)) as compiler:
-            compiled = compiler.compile(problem)
-    try:
-        with warnings.catch_warnings():
-            warnings.filterwarnings("ignore", message=".*does not support timeout")
-            with OneshotPlanner(name=engine) as planner:
-                result = planner.solve(compiled.problem if compiled else problem, timeout=timeout_s)
-    except UPException as err:
-        reason = " ".join(str(err).split())  # engines' messages can span lines; errors here are one line
-        return None, f"{engine}: failed ({type(err).__name__}: {reason})", False
-    if result.status in POSITIVE_OUTCOMES:
-        actions = result.plan.actions
-        if compiled is not None:
-            actions = [compiled.map_back_action_instance(a) for a in actions]
-        return actions, f"{engine}: {result.status.name}", False
-    proven = result.status == PlanGenerationResultStatus.UNSOLVABLE_PROVEN
-    return None, f"{engine}: {result.status.name}", proven
+def _solve_with(engine: str, domain: PlanningDomain, skills: list[CIP], state: GroundedState, goal: Formula,
+                timeout_s: float) -> EngineAnswer:
+    """Fast Downward runs as a program; any other engine through unified-planning, imported only then."""
+    if engine in fast_downward.SEARCH:
+        return fast_downward.solve(engine, domain, skills, state, goal, timeout_s)
+    from cip_tamp.tamp import up_engines
+
+    return up_engines.solve(engine, domain, skills, state, goal, timeout_s)
 
 
 def plan_task(domain: PlanningDomain, skills: Iterable[CIP], world: WorldView, goal: Formula,
@@ -163,22 +138,18 @@ def plan_task(domain: PlanningDomain, skills: Iterable[CIP], world: WorldView, g
     usable = relevant_skills(skills, domain)
     by_name: Mapping[str, CIP] = {s.spec.name: s for s in usable}
     _explain_unreachable(domain, usable, state, goal)
-    problem = build_problem(domain, usable, state, goal)
-    if problem.environment.simplifier.simplify(And(problem.goals)).is_false():
+    if contradicts_itself(goal):
         raise UnreachableGoalError([], f"the goal {goal} contradicts itself (it simplifies to false, "
                                        "whatever the state); drop one of the conflicting facts")
     outcomes = []
     for engine in profile.engines:
-        actions, outcome, proven = _solve_with(engine, problem, profile.timeout_s)
-        outcomes.append(outcome)
-        if actions is not None:
-            steps = []
-            for a in actions:
-                objects = tuple(str(p) for p in a.actual_parameters)
-                params = by_name[a.action.name].spec.pddl.parameters
-                steps.append(PlanStep(a.action.name, objects, dict(zip(params, objects))))
-            return Plan(tuple(steps), state, engine, grounding_s, time.perf_counter() - start - grounding_s)
-        if proven:
+        answer = _solve_with(engine, domain, usable, state, goal, profile.timeout_s)
+        outcomes.append(answer.outcome)
+        if answer.steps is not None:
+            steps = tuple(PlanStep(skill, objects, dict(zip(by_name[skill].spec.pddl.parameters, objects)))
+                          for skill, objects in answer.steps)
+            return Plan(steps, state, engine, grounding_s, time.perf_counter() - start - grounding_s)
+        if answer.proven:
             raise UnreachableGoalError([], "every goal fact is reachable on its own, but the planner proved "
-                                           f"they cannot all hold together ({outcome})")
+                                           f"they cannot all hold together ({answer.outcome})")
     raise PlanningError(f"no plan found; {'; '.join(outcomes)}")
