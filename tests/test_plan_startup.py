@@ -79,3 +79,15 @@ def test_every_lazy_tamp_name_resolves():
     assert all(getattr(tamp, name).__name__ == name for name in tamp.__all__)
     with pytest.raises(AttributeError, match="no attribute 'plan_tsk'"):
         tamp.plan_tsk  # noqa: B018
+
+
+def test_plan_does_not_import_the_engine_stack(skills):
+    """Fast Downward runs as a program on PDDL we write: no unified-planning at all, so neither its
+    engine stack nor ConfigSpace (which imports scipy.stats, over a second of start-up)."""
+    check = ("import sys; from cip_tamp.cli.main import main; code = main(sys.argv[1:]); "
+             "print(*sorted(m for m in ('unified_planning', 'unified_planning.engines', 'ConfigSpace', "
+             "'scipy.stats', 'up_fast_downward') if m in sys.modules), file=sys.stderr); sys.exit(code)")
+    done = _python("-c", check, "plan", "--domain", "kitchen", "--goal", "(open drawer1)", "--skills", str(skills))
+    assert done.returncode == 0, done.stderr
+    assert done.stdout.splitlines() == ["open_door door1", "open_drawer drawer1"]
+    assert done.stderr.splitlines()[-1] == "", f"plan imported {done.stderr.splitlines()[-1]}"

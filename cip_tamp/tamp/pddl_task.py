@@ -119,9 +119,11 @@ def write_task(domain: PlanningDomain, skills: Iterable[CIP], state: GroundedSta
         predicates.append(f"({reached})")
         actions.append(f" (:action {reach}\n  :parameters ()\n  :precondition {goal_text}\n  :effect ({reached}))")
         goal_text = f"({reached})"
-    domain_text = (f"(define (domain {names('domain', domain.name)})\n (:requirements :adl)\n (:types {types})\n"
-                   f" (:predicates {' '.join(predicates)})\n" + "\n".join(actions) + ")\n")
     objects = " ".join(f"{names('object', o)} - {type_of(t)}" for o, t in state.objects.items())
+    # The goal action names objects in the domain: there they must be constants (as UP's writer does).
+    constants, objects = (f"\n (:constants {objects})", "") if goal_action else ("", objects)
+    domain_text = (f"(define (domain {names('domain', domain.name)})\n (:requirements :adl)\n (:types {types})"
+                   f"{constants}\n (:predicates {' '.join(predicates)})\n" + "\n".join(actions) + ")\n")
     facts = " ".join(f"({' '.join(names(k, n) for k, n in zip(('predicate',) + ('object',) * len(f), f))})"
                      for f in sorted(state.facts))
     problem_text = (f"(define (problem task) (:domain {names('domain', domain.name)})\n (:objects {objects})\n"
