@@ -30,6 +30,7 @@ SEARCH = {"fast-downward": ("--alias", "lama-first"), "fast-downward-opt": ("--s
 _EXIT_STATUS = {**dict.fromkeys((10, 11), "UNSOLVABLE_PROVEN"), **dict.fromkeys((12, 13), "UNSOLVABLE_INCOMPLETELY"),
                 34: "UNSUPPORTED_PROBLEM", **dict.fromkeys((21, 23), "TIMEOUT"),
                 **dict.fromkeys((20, 22, 24), "MEMOUT")}
+_GRACE_S = 5.0  # after the timeout, how long the stopped driver may take to exit before it is killed
 
 
 class FastDownwardMissing(Exception):
@@ -59,13 +60,21 @@ def _run(cmd: list[str], folder: Path, timeout_s: float) -> int | None:
     try:
         process.communicate(timeout=timeout_s)
     except subprocess.TimeoutExpired:
+        _stop(process, signal.SIGTERM)  # translator and search are the driver's children
         try:
-            os.killpg(process.pid, signal.SIGTERM)  # translator and search are the driver's children
-        except ProcessLookupError:
-            pass
-        process.communicate()
+            process.communicate(timeout=_GRACE_S)
+        except subprocess.TimeoutExpired:
+            _stop(process, signal.SIGKILL)
+            process.communicate()
         return None if process.returncode != 0 else 0
     return process.returncode
+
+
+def _stop(process: subprocess.Popen, sig: signal.Signals) -> None:
+    try:
+        os.killpg(process.pid, sig)
+    except ProcessLookupError:
+        pass
 
 
 def _plan(task: PddlTask, plan_file: Path) -> tuple[Step, ...] | None:

@@ -105,6 +105,7 @@ def write_task(domain: PlanningDomain, skills: Iterable[CIP], state: GroundedSta
     sets a fresh goal atom -- what an optimal Fast Downward search needs to avoid axioms for a complex goal."""
     names = _Names()
     render = _Render(domain, names)
+
     def type_of(name: str) -> str:
         return ROOT_TYPE if name == ROOT_TYPE else names("type", require_declared_type(domain, name))
 
