@@ -1,8 +1,9 @@
 """Task planning over skills: the skill library, the PDDL domain, grounding from the world, planning.
 
 Each name is imported from its module when first used (PEP 562 ``__getattr__``): the skill library
-and goal parsing need no unified-planning, whose engines (and their ConfigSpace -> scipy.stats) are most
-of a command's start-up, so ``cip-tamp skills`` and a refused goal never import them; planning does.
+and goal parsing need neither the planner nor unified-planning, whose engines (and their ConfigSpace ->
+scipy.stats) would be most of a command's start-up; planning with Fast Downward needs no unified-planning
+either (only a pyperplan fallback imports it).
 """
 
 from __future__ import annotations
