@@ -26,7 +26,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 def run(args: argparse.Namespace) -> int:
     domain_name, _, goal = resolve_goal(args)
-    # Imported once the goal parses: the scene and the planner (unified-planning) are most of the start-up.
+    # Imported once the goal parses: a malformed goal is refused before the scene (pinocchio) loads.
     from cip_tamp.scene.domain import load_domain
     from cip_tamp.tamp import SkillLibrary, load_planning_domain, load_task_profile, plan_task
     from cip_tamp.tamp.scene_view import SceneView
