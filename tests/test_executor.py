@@ -13,11 +13,11 @@ import numpy as np
 import pytest
 import yaml
 
-from cip_tamp.cip.conditions import JointFraction
 from cip_tamp.cip.scripted import HandleFollower, ScriptedSkill
 from cip_tamp.cip.spec import PddlAction
 from cip_tamp.cli.run import _print_step
 from cip_tamp.scene import load_domain
+from cip_tamp.scene.conditions import JointFraction
 from cip_tamp.tamp import SkillLibrary, load_planning_domain, parse_goal
 from cip_tamp.tamp.executor import Executor, ExecutorConfig
 from cip_tamp.tamp.session import RunRequest, execute_goal

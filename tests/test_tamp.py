@@ -11,6 +11,7 @@ from skill_fixtures import open_door, open_drawer, spec, write_kitchen_skills
 from cip_tamp.cip import Skill
 from cip_tamp.errors import CipTampError, ConfigError, UnknownNameError
 from cip_tamp.scene.domain import load_domain
+from cip_tamp.scene.planning_domain import PlanningDomainError, available_planning_domains
 from cip_tamp.tamp import (
     ArticulatedObject,
     GoalError,
@@ -27,7 +28,6 @@ from cip_tamp.tamp import (
     read_problem_file,
 )
 from cip_tamp.tamp.compile import TypeMismatchError, build_problem
-from cip_tamp.tamp.domain import PlanningDomainError, available_planning_domains
 from cip_tamp.tamp.grounding import GroundingError, evaluate
 from cip_tamp.tamp.scene_view import SceneView
 

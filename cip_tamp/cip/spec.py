@@ -14,8 +14,8 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from cip_tamp.action_config import WORLD_READING, ActionConfig
-from cip_tamp.cip.conditions import JointFraction
 from cip_tamp.pddl import Atom, Formula, PddlSyntaxError, free_variables, parse_atom, parse_formula
+from cip_tamp.scene.conditions import JointFraction
 from cip_tamp.schema import InvalidField, require
 
 FORMAT = 1

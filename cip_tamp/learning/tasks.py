@@ -14,8 +14,8 @@ from functools import cache
 from typing import Literal
 
 from cip_tamp.errors import UnknownNameError
+from cip_tamp.scene.planning_domain import load_planning_domain
 from cip_tamp.schema import require
-from cip_tamp.tamp.domain import load_planning_domain
 
 BLOCKERS_OPEN = "(forall (?b - door) (imply (blocks ?b ?o) (open ?b)))"
 

@@ -11,7 +11,8 @@ import importlib
 from typing import Any
 
 _MODULE_OF = {
-    **dict.fromkeys(("PlanningDomain", "PredicateTest", "load_planning_domain"), "domain"),
+    # the planning domain sits below learning and tamp, which share it (cip_tamp.scene.planning_domain)
+    **dict.fromkeys(("PlanningDomain", "PredicateTest", "load_planning_domain"), "cip_tamp.scene.planning_domain"),
     **dict.fromkeys(("GoalError", "parse_goal", "read_problem_file"), "goals"),
     **dict.fromkeys(("ArticulatedObject", "GroundedState", "WorldSnapshot", "WorldView", "ground"), "grounding"),
     **dict.fromkeys(("DuplicateSkillError", "SkillLibrary"), "library"),
@@ -30,7 +31,8 @@ __all__ = [  # the keys of _MODULE_OF (a test checks)
 def __getattr__(name: str) -> Any:
     if name not in _MODULE_OF:
         raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
-    value = getattr(importlib.import_module(f"{__name__}.{_MODULE_OF[name]}"), name)
+    module = _MODULE_OF[name]
+    value = getattr(importlib.import_module(module if "." in module else f"{__name__}.{module}"), name)
     globals()[name] = value  # looked up once
     return value
 

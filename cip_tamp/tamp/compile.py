@@ -33,7 +33,7 @@ from unified_planning.shortcuts import (
 from cip_tamp.cip.interface import CIP
 from cip_tamp.errors import UnknownNameError
 from cip_tamp.pddl import ROOT_TYPE, Atom, Formula, FormulaFold, Quantified
-from cip_tamp.tamp.domain import PlanningDomain, PlanningDomainError
+from cip_tamp.scene.planning_domain import PlanningDomain, PlanningDomainError
 from cip_tamp.tamp.grounding import GroundedState
 
 get_environment().credits_stream = None  # unified-planning would print a banner on stdout

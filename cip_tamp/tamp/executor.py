@@ -42,8 +42,8 @@ from cip_tamp.motion import (
 from cip_tamp.motion.execute import ExecutionReport, execute, execute_head, open_gripper
 from cip_tamp.pddl import Formula, Not, ground_formula
 from cip_tamp.perception import PerceptionError
+from cip_tamp.scene.planning_domain import PlanningDomain
 from cip_tamp.schema import require
-from cip_tamp.tamp.domain import PlanningDomain
 from cip_tamp.tamp.grounding import GroundedState, evaluate, ground
 from cip_tamp.tamp.library import SkillLibrary
 from cip_tamp.tamp.planner import Plan, PlanningError, PlanStep, plan_task

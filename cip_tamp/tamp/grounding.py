@@ -12,10 +12,10 @@ from collections.abc import Iterable, Mapping
 from dataclasses import dataclass, field
 from typing import Protocol
 
-from cip_tamp.cip.conditions import travel_fraction
 from cip_tamp.errors import CipTampError, UnknownNameError
 from cip_tamp.pddl import Atom, Binding, Formula, OverObjects, instantiate
-from cip_tamp.tamp.domain import PlanningDomain
+from cip_tamp.scene.conditions import travel_fraction
+from cip_tamp.scene.planning_domain import PlanningDomain
 
 Fact = tuple[str, ...]  # ("open", "door1"), ("blocks", "door1", "drawer1")
 

@@ -26,9 +26,9 @@ from cip_tamp.cip.interface import CIP
 from cip_tamp.errors import CipTampError
 from cip_tamp.paths import data_dir
 from cip_tamp.pddl import Formula
+from cip_tamp.scene.planning_domain import PlanningDomain
 from cip_tamp.schema import load_yaml, require
 from cip_tamp.tamp.compile import build_problem, check_formula, check_skill
-from cip_tamp.tamp.domain import PlanningDomain
 from cip_tamp.tamp.grounding import GroundedState, WorldView, ground
 from cip_tamp.tamp.reachability import skills_adding, unreachable_goals
 

@@ -23,7 +23,7 @@ from cip_tamp.pddl import (
     ground_formula,
     instantiate,
 )
-from cip_tamp.tamp.domain import PlanningDomain
+from cip_tamp.scene.planning_domain import PlanningDomain
 from cip_tamp.tamp.grounding import Fact, GroundedState
 
 Possible = tuple[bool, bool]  # (can be true, can be false) in some relaxed-reachable state

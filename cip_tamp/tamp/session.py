@@ -12,7 +12,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from cip_tamp.pddl import Formula
-from cip_tamp.tamp.domain import load_planning_domain
+from cip_tamp.scene.planning_domain import load_planning_domain
 from cip_tamp.tamp.executor import Executor, ExecutorConfig
 from cip_tamp.tamp.library import SkillLibrary
 from cip_tamp.tamp.report import RunReport, StepReport

@@ -2,7 +2,8 @@
 
 Why one type: "the drawer is open" for the planner and "open_drawer succeeded" for the executor are
 the same kind of check -- the joint is past some fraction of its travel from closed (0) to open (1) --
-so they are written, validated and evaluated the same way.
+so they are written, validated and evaluated the same way. In ``scene`` because a fraction of travel
+is a property of a scene's articulation, and the planning domain (below ``cip``) grounds predicates by it.
 """
 
 from __future__ import annotations

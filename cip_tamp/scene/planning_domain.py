@@ -4,6 +4,10 @@ predicate is grounded from the world, from ``domains/<name>/predicates.yaml``.
 Why two files: ``domain.pddl`` is plain PDDL any planner user can read (it has no actions -- those are
 compiled from the registered skills), and the grounding tests are data next to it, so a new domain
 needs no code. Every predicate must declare a test; a joint test applies to one-argument predicates.
+
+Why in ``scene``: training (a skill's β is the domain's ``open`` test) and planning both read the domain,
+so it sits below both; it needs only the joint test (:mod:`cip_tamp.scene.conditions`), PDDL parsing and
+the schema -- no planner, so a training env never loads unified-planning.
 """
 
 from __future__ import annotations
@@ -11,10 +15,10 @@ from __future__ import annotations
 from dataclasses import dataclass
 from pathlib import Path
 
-from cip_tamp.cip.conditions import JointFraction
 from cip_tamp.errors import CipTampError, ConfigError, UnknownNameError
 from cip_tamp.paths import data_dir
 from cip_tamp.pddl import ROOT_TYPE, supertypes, typed_list
+from cip_tamp.scene.conditions import JointFraction
 from cip_tamp.schema import from_dict, read_text, read_yaml, require
 from cip_tamp.sexpr import PddlSyntaxError, SExpr, SList, Sym, read_sexpr
 
