@@ -1,7 +1,8 @@
 """Register a user-written skill whose π is scripted (not learned) and let the planner use it.
 
-Any object with ``spec``, ``policy``, ``initiation`` and ``success`` is a CIP. Here π is
-``HandleFollower``: it pulls the grasped handle along the part's articulation model. The kitchen's door
+Any object with ``spec``, ``policy`` and ``initiation`` is a CIP (:class:`cip_tamp.cip.CIP`); β is the
+spec's ``success`` test. Here π is ``HandleFollower``: it pulls the grasped handle along the part's
+articulation model. The kitchen's door
 is put open first, so the plan for "(open drawer1)" is the scripted skill alone. A skill's actions
 are read as its spec says (``action.config``: scales, stiffness floor and frame, ``world`` or
 ``tcp``, the hand's axes); π must write them that way.

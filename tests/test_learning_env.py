@@ -15,10 +15,10 @@ import pytest
 import torch
 from gymnasium.utils.env_checker import check_env
 
+from cip_tamp.cip.initiation import ranked_by_success, smoothed_success
 from cip_tamp.errors import UnknownNameError
 from cip_tamp.learning import ABLATIONS, TASKS, CipEnv, RewardConfig, env_id, register_envs
 from cip_tamp.learning.experts import ArticulationExpert
-from cip_tamp.learning.grasps import ranked_by_success, smoothed_success
 
 torch.set_num_threads(1)
 IDS = register_envs()

@@ -17,7 +17,8 @@ import pytest
 import torch
 
 from cip_tamp.cip import load_skill
-from cip_tamp.learning import OBSERVATION_NAMES, TD3Config, TrainArgs, Trainer, bind_policy, train
+from cip_tamp.cip.mlp_policy import bind_policy
+from cip_tamp.learning import OBSERVATION_NAMES, TD3Config, TrainArgs, Trainer, train
 from cip_tamp.learning.checkpoint import CHECKPOINT, CheckpointError, load_checkpoint
 from cip_tamp.learning.run_lock import RunFolderLock
 

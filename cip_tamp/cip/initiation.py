@@ -23,6 +23,30 @@ from cip_tamp.control import Verdict
 from cip_tamp.errors import CipTampError
 
 FORMAT = 1
+PRIOR_TRIES = 2.0  # pseudo-tries pulling each grasp's rate towards the skill's overall success rate
+
+
+def smoothed_success(successes: np.ndarray, tries: np.ndarray) -> np.ndarray:
+    """Each arm's success rate shrunk towards the rate over all arms: (s + m p̄) / (n + m), m = 2.
+
+    Why not Laplace's (s + 1) / (n + 2): it shrinks towards 1/2, so while a skill is still rarely
+    successful a grasp tried once and failed (1/3) outranks one that has succeeded once in 14 (1/8),
+    and evaluation (and the executor) start from a grasp π has hardly trained from. Shrinking towards
+    the skill's own rate p̄ ranks an untried grasp as an average one. Laplace's when nothing was tried."""
+    s, n = np.asarray(successes, float), np.asarray(tries, float)
+    overall = s.sum() / n.sum() if n.sum() > 0 else 0.5
+    return (s + PRIOR_TRIES * overall) / (n + PRIOR_TRIES)
+
+
+def ranked_by_success(successes: np.ndarray, tries: np.ndarray, available: Sequence[int]) -> list[int]:
+    """``available`` arms best first by :func:`smoothed_success`; ties to the most tried, then the
+    lowest index.
+
+    Why not the initiation classifier's ranking for evaluation: with tens of outcomes its logistic fit
+    over grasp features extrapolates -- it ranked a never-tried grasp first (0.42) over the one that had
+    succeeded 9 times -- and its features fold the two wrist rolls together."""
+    rate = smoothed_success(successes, tries)
+    return sorted(available, key=lambda i: (-rate[i], -tries[i], i))
 
 
 class InitiationDataError(CipTampError):
@@ -44,7 +68,8 @@ class Outcome:
 
 
 class GraspInitiationSet:
-    """Satisfies :class:`~cip_tamp.cip.interface.InitiationSet` (``probabilities`` over feature rows)."""
+    """Satisfies :class:`~cip_tamp.cip.interface.InitiationSet`; the classifier's ``probabilities`` also
+    score grasps it has not tried (``cip-tamp grasps``)."""
 
     def __init__(self, grasps: Sequence[ObjectGrasp], c: float = 1.0, outcomes: Sequence[Outcome] = (),
                  classifier: ClassifierConfig | None = None) -> None:
@@ -76,6 +101,14 @@ class GraspInitiationSet:
         """``available`` grasps, most probable first (stable: equal probabilities keep the given order)."""
         p = self.grasp_probabilities(available)
         return [available[i] for i in np.argsort(-p, kind="stable")]
+
+    def success_rates(self) -> np.ndarray:
+        """Per grasp, the smoothed rate of β over the recorded outcomes (:func:`smoothed_success`)."""
+        return smoothed_success(self.bandit.successes, self.bandit.tries)
+
+    def ranked_by_success(self, available: Sequence[int]) -> list[int]:
+        """``available`` grasps, best first by :meth:`success_rates` (:func:`ranked_by_success`)."""
+        return ranked_by_success(self.bandit.successes, self.bandit.tries, available)
 
     def select(self, available: Sequence[int], evaluation: bool = False) -> int:
         """The grasp to start from: UCB while training, the most probable one in evaluation runs."""

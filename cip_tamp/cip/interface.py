@@ -1,4 +1,4 @@
-"""The CIP interface: what the skill library, the planner and the executor ask of a skill.
+"""The CIP interface: what the skill library, the planner and the executor ask of a skill -- and only that.
 
 A Composable Interaction Primitive is a tuple of components. This Protocol names the ones that are
 the skill's own -- everything else (head and tail motion plans, the grasp controller Γ, the failure
@@ -6,24 +6,30 @@ monitor B with its time-outs) is shared machinery in ``control``/``motion``/``ta
 code. Anything with these attributes is a CIP: a skill loaded from disk, or a user-written one whose π is
 scripted (a push), registered through ``SkillLibrary.register``.
 
-- ``spec``: the symbolic description (:class:`~cip_tamp.cip.spec.SkillSpec`): name, object type,
-  PDDL action (what the planner uses), success test, observation and action spaces.
+- ``spec``: the symbolic description (:class:`~cip_tamp.cip.spec.SkillSpec`). The planner reads its
+  ``name`` and PDDL action; the executor reads ``success.object`` (the part π acts on),
+  ``success.fraction`` (β: the part's fraction of joint travel, 0 closed to 1 open, at which π has
+  succeeded) and ``action.config`` (how π's action vectors are read: scales, stiffness floor, frame).
 - ``policy`` (π): observation vector → action vector, both in ``spec``'s order. ``None`` means the
-  skill's weights are on disk but no network has been bound to them yet (the learning layer builds the
-  network from ``spec.components["policy"]`` and the state dict); such a skill can be planned with but
-  not executed.
-- ``initiation`` (I): the probability that the skill succeeds from each candidate grasp; ``None``
-  means every reachable grasp is admissible.
-- ``success`` (β): called with the target object's fraction of joint travel (0 closed, 1 open).
+  skill's weights are on disk but no network has been bound to them yet
+  (:func:`~cip_tamp.cip.runnable.runnable` builds it from ``spec.components["policy"]`` and the state
+  dict); such a skill can be planned with but not executed.
+- ``initiation`` (I): the skill's own grasp candidates in the part's handle frame, ranked by how often π
+  succeeded from each; ``None`` means the part is perceived and every reachable grasp is admissible,
+  best by reachability first.
 """
 
 from __future__ import annotations
 
-from typing import Protocol, runtime_checkable
+from collections.abc import Sequence
+from typing import TYPE_CHECKING, Protocol, runtime_checkable
 
 import numpy as np
 
 from cip_tamp.cip.spec import SkillSpec
+
+if TYPE_CHECKING:  # grasps need pinocchio and perception; planning reads skills without them
+    from cip_tamp.cip.grasps import ObjectGrasp
 
 
 class Policy(Protocol):
@@ -37,15 +43,19 @@ class Policy(Protocol):
 
 
 class InitiationSet(Protocol):
-    """I: for grasp candidates (one feature row each), the probability that the skill succeeds."""
+    """I: grasps ``X_OG`` in the part's handle frame, and how well π did from each (the executor tries
+    the reachable ones best first and reports each one's rate)."""
 
-    def probabilities(self, grasps: np.ndarray) -> np.ndarray: ...
+    @property
+    def grasps(self) -> Sequence[ObjectGrasp]: ...
 
+    def success_rates(self) -> np.ndarray:
+        """One rate of success per grasp, in ``grasps`` order."""
+        ...
 
-class SuccessCondition(Protocol):
-    """β: has the skill achieved its effect, given the object's fraction of joint travel?"""
-
-    def __call__(self, fraction: float) -> bool: ...
+    def ranked_by_success(self, available: Sequence[int]) -> list[int]:
+        """``available`` (indices into ``grasps``), best first."""
+        ...
 
 
 @runtime_checkable
@@ -55,4 +65,3 @@ class CIP(Protocol):
     spec: SkillSpec
     policy: Policy | None
     initiation: InitiationSet | None
-    success: SuccessCondition

@@ -69,6 +69,3 @@ class ScriptedSkill:
     spec: SkillSpec
     policy: Policy
     initiation: InitiationSet | None = None
-
-    def success(self, fraction: float) -> bool:
-        return self.spec.success.joint(fraction)

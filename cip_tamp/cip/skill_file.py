@@ -48,8 +48,9 @@ INITIATION_FILE = "initiation.json"
 class Skill:
     """A skill loaded from disk; satisfies :class:`~cip_tamp.cip.interface.CIP`.
 
-    ``weights`` is the policy's state dict as saved (torch tensors made on first access); ``policy`` stays
-    ``None`` until the learning layer binds a network to it (``dataclasses.replace(skill, policy=...)``).
+    ``weights`` is the policy's state dict as saved (torch tensors made on first access) and
+    ``initiation_data`` the initiation set's JSON; ``policy`` and ``initiation`` stay ``None`` until the
+    skill is about to run (:func:`~cip_tamp.cip.runnable.runnable` builds both from the saved data).
     """
 
     spec: SkillSpec

@@ -8,7 +8,7 @@ from cip_tamp.learning.envs import ACTION_NAMES, OBSERVATION_NAMES, CipEnv, env_
 from cip_tamp.learning.experts import ArticulationExpert
 from cip_tamp.learning.replay import Batch, ReplayBuffer
 from cip_tamp.learning.rewards import RewardConfig
-from cip_tamp.learning.skill_io import MlpPolicy, bind_policy, save_trained_skill, skill_spec
+from cip_tamp.learning.skill_io import save_trained_skill, skill_spec
 from cip_tamp.learning.tasks import ABLATIONS, TASKS, Ablation, Task, ablation, task
 from cip_tamp.learning.td3 import TD3, TD3Config, bc_loss, q_filter
 from cip_tamp.learning.trainer import RunState, TrainArgs, Trainer, evaluate, train
@@ -17,7 +17,7 @@ register_envs()  # gymnasium.make("cip_tamp/<task>-<ablation>-v1") works once th
 
 __all__ = [
     "ABLATIONS", "ACTION_NAMES", "OBSERVATION_NAMES", "TASKS", "TD3", "Ablation", "ArticulationExpert", "Batch",
-    "CipEnv", "MlpPolicy", "ReplayBuffer", "RewardConfig", "RunState", "TD3Config", "Task", "TrainArgs", "Trainer",
-    "ablation", "bc_loss", "bind_policy", "env_id", "evaluate", "q_filter", "register_envs", "save_trained_skill",
+    "CipEnv", "ReplayBuffer", "RewardConfig", "RunState", "TD3Config", "Task", "TrainArgs", "Trainer",
+    "ablation", "bc_loss", "env_id", "evaluate", "q_filter", "register_envs", "save_trained_skill",
     "skill_spec", "task", "train",
 ]

@@ -17,7 +17,7 @@ longer registered). ``render_mode="rgb_array"``: :meth:`CipEnv.render` is a 320x
 Reset (``options`` may pin ``scene_seed``): a scene drawn from the domain, parts named in
 ``Task.preset_open`` set open, then the start: at home with the hand open (``e2e``), or at a grasp on the
 handle chosen uniformly or by the initiation set (UCB while ``learn_initiation``, else the grasp with
-the best smoothed success rate so far, see :func:`~cip_tamp.learning.grasps.most_successful`), with
+the best smoothed success rate so far, see :meth:`~cip_tamp.cip.initiation.GraspInitiationSet.ranked_by_success`), with
 naive or ranked IK, reached by ``start_mode`` (see :mod:`cip_tamp.learning.head`) and closed. With
 ``learn_initiation`` each episode's β/B verdict is recorded in the initiation set.
 """
@@ -45,7 +45,6 @@ from cip_tamp.learning.grasps import (
     GraspCandidate,
     NoReachableGrasp,
     choose_reachable,
-    most_successful,
     object_grasps,
     reach,
 )
@@ -171,7 +170,7 @@ class CipEnv(gym.Env):
                 return self.initiation.select(available)
         elif self.ablation.ucb:
             def choose(available: list[int]) -> int:
-                return most_successful(self.initiation.bandit.successes, self.initiation.bandit.tries, available)
+                return self.initiation.ranked_by_success(available)[0]
         else:
             def choose(available: list[int]) -> int:
                 return available[int(self.np_random.integers(len(available)))]

@@ -109,37 +109,6 @@ def reach(scene: PlanningScene, profile: PlannerProfile, X_WH: pin.SE3, allowed:
     return None
 
 
-PRIOR_TRIES = 2.0  # pseudo-tries pulling each grasp's rate towards the skill's overall success rate
-
-
-def smoothed_success(successes: np.ndarray, tries: np.ndarray) -> np.ndarray:
-    """Each arm's success rate shrunk towards the rate over all arms: (s + m p̄) / (n + m), m = 2.
-
-    Why not Laplace's (s + 1) / (n + 2): it shrinks towards 1/2, so while a skill is still rarely
-    successful a grasp tried once and failed (1/3) outranks one that has succeeded once in 14 (1/8),
-    and evaluation (and the executor) start from a grasp π has hardly trained from. Shrinking towards
-    the skill's own rate p̄ ranks an untried grasp as an average one. Laplace's when nothing was tried."""
-    s, n = np.asarray(successes, float), np.asarray(tries, float)
-    overall = s.sum() / n.sum() if n.sum() > 0 else 0.5
-    return (s + PRIOR_TRIES * overall) / (n + PRIOR_TRIES)
-
-
-def ranked_by_success(successes: np.ndarray, tries: np.ndarray, available: list[int]) -> list[int]:
-    """``available`` arms best first by :func:`smoothed_success`; ties to the most tried, then the
-    lowest index.
-
-    Why not the initiation classifier's ranking for evaluation: with tens of outcomes its logistic fit
-    over grasp features extrapolates -- it ranked a never-tried grasp first (0.42) over the one that had
-    succeeded 9 times -- and its features fold the two wrist rolls together."""
-    rate = smoothed_success(successes, tries)
-    return sorted(available, key=lambda i: (-rate[i], -tries[i], i))
-
-
-def most_successful(successes: np.ndarray, tries: np.ndarray, available: list[int]) -> int:
-    """The first of :func:`ranked_by_success`."""
-    return ranked_by_success(successes, tries, available)[0]
-
-
 def choose_reachable(choose: Callable[[list[int]], int], reachable: Callable[[int], GraspCandidate | None],
                      arms: int) -> GraspCandidate:
     """Ask ``choose`` (UCB, greedy or uniform) among the arms not yet found unreachable until one is.

@@ -1,5 +1,5 @@
-"""A trained policy as a library skill (``skill.yaml`` + ``policy.safetensors`` + ``initiation.json``),
-and back: the actor network bound to a loaded :class:`~cip_tamp.cip.Skill`.
+"""A trained policy as a library skill (``skill.yaml`` + ``policy.safetensors`` + ``initiation.json``);
+the way back, binding the actor to a loaded skill, is the skill's own (:mod:`cip_tamp.cip.mlp_policy`).
 
 Why the env description goes into ``components``: the executor must build exactly the observation the
 policy was trained on and judge β with the same threshold; both are read from the skill, not from code.
@@ -7,18 +7,13 @@ policy was trained on and judge β with the same threshold; both are read from t
 
 from __future__ import annotations
 
-import dataclasses
 from pathlib import Path
 
-import numpy as np
-import torch
-
 from cip_tamp.action_config import ActionConfig
-from cip_tamp.cip import Skill, SkillSpec, save_skill, spec_from_dict
-from cip_tamp.errors import CipTampError
+from cip_tamp.cip import SkillSpec, save_skill, spec_from_dict
+from cip_tamp.cip.mlp_policy import Actor
 from cip_tamp.learning.envs import ACTION_NAMES, OBSERVATION_NAMES
 from cip_tamp.learning.tasks import Task
-from cip_tamp.learning.td3 import Actor
 from cip_tamp.schema import to_dict
 
 
@@ -49,24 +44,3 @@ def save_trained_skill(folder: Path, task: Task, ablation: str, actor: Actor, hi
     ``reading`` how the actor's actions are read."""
     return save_skill(folder, skill_spec(task, ablation, hidden, training, reading), actor.state_dict(),
                       initiation, overwrite=True)
-
-
-class MlpPolicy:
-    """π of a loaded skill: observation (``spec.observation`` order) → action, deterministic."""
-
-    def __init__(self, actor: Actor) -> None:
-        self.actor = actor.eval()
-
-    def __call__(self, observation: np.ndarray) -> np.ndarray:
-        with torch.no_grad():
-            return self.actor(torch.as_tensor(observation, dtype=torch.float32)[None])[0].numpy()
-
-
-def bind_policy(skill: Skill) -> Skill:
-    """The skill with its MLP built from ``components.policy`` and loaded with the saved weights."""
-    cfg = skill.spec.components.get("policy", {})
-    if cfg.get("kind") != "mlp" or skill.weights is None:
-        raise CipTampError(f"skill '{skill.spec.name}' has no MLP policy weights to bind")
-    actor = Actor(skill.spec.observation.dim, skill.spec.action.dim, tuple(cfg["hidden"]))
-    actor.load_state_dict(skill.weights)
-    return dataclasses.replace(skill, policy=MlpPolicy(actor))

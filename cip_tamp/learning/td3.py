@@ -30,6 +30,7 @@ import numpy as np
 import torch
 from torch import nn
 
+from cip_tamp.cip.mlp_policy import Actor, mlp
 from cip_tamp.learning.replay import Batch
 from cip_tamp.schema import require
 
@@ -70,29 +71,6 @@ class TD3Config:
         require(self.bc_weight >= 0.0, "bc_weight", "expected a non-negative weight")
         require(self.rl_weight > 0.0, "rl_weight", "expected a positive weight")
         require(self.bc_anchor >= 0.0, "bc_anchor", "expected a non-negative weight")
-
-
-def mlp(sizes: list[int], out_activation: nn.Module | None = None, layer_norm: bool = False) -> nn.Sequential:
-    """Linear layers with ReLUs between them; ``layer_norm`` normalises each hidden layer before its ReLU."""
-    layers: list[nn.Module] = []
-    for i in range(len(sizes) - 1):
-        layers.append(nn.Linear(sizes[i], sizes[i + 1]))
-        if i < len(sizes) - 2:
-            layers += [nn.LayerNorm(sizes[i + 1]), nn.ReLU()] if layer_norm else [nn.ReLU()]
-    if out_activation is not None:
-        layers.append(out_activation)
-    return nn.Sequential(*layers)
-
-
-class Actor(nn.Module):
-    """π(s) ∈ [−1, 1]^n: an MLP with a tanh output (the action's own range)."""
-
-    def __init__(self, obs_dim: int, action_dim: int, hidden: tuple[int, ...]) -> None:
-        super().__init__()
-        self.net = mlp([obs_dim, *hidden, action_dim], nn.Tanh())
-
-    def forward(self, obs: torch.Tensor) -> torch.Tensor:
-        return self.net(obs)
 
 
 class Critic(nn.Module):

@@ -20,13 +20,12 @@ import numpy as np
 import pinocchio as pin
 
 from cip_tamp.cip.grasp_search import find_grasps
-from cip_tamp.cip.initiation import GraspInitiationSet
 from cip_tamp.cip.interface import CIP
 from cip_tamp.cip.reachability import ReachableGrasp, reachable_grasps
+from cip_tamp.cip.runnable import runnable
 from cip_tamp.cip.runner import PolicyPhase, follow_through, run_policy
 from cip_tamp.control import ControlLoop, FailureConfig, encode_action
 from cip_tamp.errors import CipTampError
-from cip_tamp.learning.grasps import ranked_by_success, smoothed_success
 from cip_tamp.motion import (
     HeadPlan,
     MotionPlanningError,
@@ -96,22 +95,11 @@ class SkillNotExecutable(CipTampError):
 
 
 def _bound(skill: CIP) -> CIP:
-    """The skill with a policy to run: loaded skills get their MLP bound from the saved weights."""
-    if skill.policy is not None:
-        return skill
-    from cip_tamp.learning.skill_io import bind_policy  # torch is only needed to execute learned skills
-
+    """The skill ready to run (:func:`~cip_tamp.cip.runnable.runnable`): π bound, I rebuilt from its data."""
     try:
-        return bind_policy(skill)
+        return runnable(skill)
     except CipTampError as err:
         raise SkillNotExecutable(f"skill '{skill.spec.name}' cannot be executed: {err}") from None
-
-
-def _initiation(skill: CIP) -> GraspInitiationSet | None:
-    if skill.initiation is not None:
-        return skill.initiation
-    data = getattr(skill, "initiation_data", None)
-    return GraspInitiationSet.from_dict(data) if data else None
 
 
 class Executor:
@@ -164,7 +152,7 @@ class Executor:
         close[12] = 1.0
         for _ in range(self.config.close_steps):
             self.loop.step(close)
-        success_fraction = skill.spec.success.joint.at_least or 1.0
+        success_fraction = skill.spec.success.fraction
         phase = PolicyPhase(self.loop, part, success_fraction,
                             FailureConfig(timeout_steps=self.config.policy_timeout_steps), skill.spec.action.config)
         if not phase.held():
@@ -240,17 +228,16 @@ class Executor:
         reachability score (manipulability × joint limits).
         """
         self._sync()
-        initiation = _initiation(skill)
+        initiation = skill.initiation
         if initiation is not None:
             obj, pt = self.world.scene.part(part)
             X_WO = self.world.link_pose(obj.name, pt.handle_link)
             home = np.asarray(self.world.robot.spec.home, dtype=float)  # the head finds its own IK branch
             reach = reachable_grasps(self.planning_scene, initiation.grasps, X_WO, q_start=home)
             by_index = {r.index: r for r in reach.reachable if ("skill", r.index) not in tried}
-            wins, tries = initiation.bandit.successes, initiation.bandit.tries
-            rate = smoothed_success(wins, tries)
+            rate = initiation.success_rates()
             ranked = [Candidate(by_index[i], ("skill", i), float(rate[i]))
-                      for i in ranked_by_success(wins, tries, list(by_index))]
+                      for i in initiation.ranked_by_success(list(by_index))]
             if ranked:
                 return ranked, reach.rejected
             # None of the skill's own grasps is (or is any longer) usable here: perceive new ones, which

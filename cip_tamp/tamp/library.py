@@ -93,7 +93,7 @@ class SkillLibrary:
         if isinstance(skill, (str, Path)):
             skill = load_skill(skill)
         if not isinstance(skill, CIP):
-            raise TypeError(f"{type(skill).__name__} is not a CIP (needs spec, policy, initiation, success)")
+            raise TypeError(f"{type(skill).__name__} is not a CIP (needs spec, policy, initiation)")
         name = skill.spec.name
         if name in self._skills and not replace:
             raise DuplicateSkillError(name, "is already registered")
