@@ -55,18 +55,26 @@ class Reachability(NamedTuple):
     rejected: dict[str, int]  # ik (no solution), collision (every solution collides)
 
 
+def grasp_solutions(scene: PlanningScene, X_WG: pin.SE3, config: ReachConfig = ReachConfig(),
+                    q_start: np.ndarray | None = None) -> list[IKSolution]:
+    """The in-limit IK solutions of grasp pose ``X_WG``, MV-ranked unless ``config.rank`` is off; raises
+    :class:`~cip_tamp.robot.NoIKSolution`. Why one function: training's start grasps and the executor's
+    candidates are reached by the same IK, so a skill trains from the configuration the executor's head
+    is then asked to reach first."""
+    return solve_ik(scene.robot, X_WG, q_start, config=config.ik, rank=config.rank)
+
+
 def reachable_grasps(scene: PlanningScene, grasps: Sequence[ObjectGrasp], X_WO: pin.SE3,
                      config: ReachConfig = ReachConfig(), q_start: np.ndarray | None = None) -> Reachability:
     """Grasps at object pose ``X_WO`` with a free in-limit IK solution, best-scored first.
 
     The planning scene must be synced to the objects' joint positions; the fingers are open there.
     """
-    ik = config.ik
     out, rejected = [], {"ik": 0, "collision": 0}
     for i, grasp in enumerate(grasps):
         X_WG = grasp.in_world(X_WO)
         try:
-            solutions = solve_ik(scene.robot, X_WG, q_start, config=ik, rank=config.rank)
+            solutions = grasp_solutions(scene, X_WG, config, q_start)
         except NoIKSolution:
             rejected["ik"] += 1
             continue

@@ -42,11 +42,11 @@ from cip_tamp.control import (
     load_control_config,
 )
 from cip_tamp.learning.grasps import (
-    GraspCandidate,
     NoReachableGrasp,
+    StartGrasp,
     choose_reachable,
     object_grasps,
-    reach,
+    start_grasp,
 )
 from cip_tamp.learning.head import StartMode, move_to_grasp
 from cip_tamp.learning.rewards import RewardConfig, potential, reward
@@ -106,7 +106,7 @@ class CipEnv(gym.Env):
                                      stuck_steps=never if home else FailureConfig.stuck_steps)
         self.observation_space = gym.spaces.Box(-np.inf, np.inf, (len(OBSERVATION_NAMES),), np.float32)
         self.action_space = gym.spaces.Box(-1.0, 1.0, (len(ACTION_NAMES),), np.float32)
-        self.grasp: GraspCandidate | None = None
+        self.grasp: StartGrasp | None = None
         self._bind_scene()
 
     # ---- scene -----------------------------------------------------------------------------------
@@ -175,7 +175,8 @@ class CipEnv(gym.Env):
             def choose(available: list[int]) -> int:
                 return available[int(self.np_random.integers(len(available)))]
         self.grasp = choose_reachable(
-            choose, lambda i: reach(ps, self.profile, X_WH, allowed, self.ablation.ranked_ik, i, self.task.grasp_pitches),
+            choose, lambda i: start_grasp(ps, self.profile, X_WH, allowed, self.ablation.ranked_ik, i,
+                                          self.task.grasp_pitches),
             len(self.initiation.grasps))
         move_to_grasp(self.loop, self.start_mode, ps, self.profile, self.grasp, allowed, scene_seed)
         hold = np.zeros(len(ACTION_NAMES))

@@ -15,7 +15,7 @@ import pinocchio as pin
 from cip_tamp.cip.scripted import HandleFollower
 from cip_tamp.control import encode_action
 from cip_tamp.learning.envs import CLOSE_STEPS, CipEnv
-from cip_tamp.learning.grasps import NoReachableGrasp, candidate_params, reach
+from cip_tamp.learning.grasps import NoReachableGrasp, candidate_params, start_grasp
 
 LEAD = 0.04  # m the handle target runs ahead along its path
 STIFFNESS = (250.0, 150.0)  # position, rotation (1/s²)
@@ -44,7 +44,8 @@ class ArticulationExpert:
         allowed = frozenset({f"{env.scene_object.name}/{env.part.handle_link}"})
         ps = env.planning_scene()
         pitches = env.task.grasp_pitches
-        found = [reach(ps, env.profile, X_WH, allowed, True, i, pitches) for i in range(len(candidate_params(pitches)))]
+        found = [start_grasp(ps, env.profile, X_WH, allowed, True, i, pitches)
+                 for i in range(len(candidate_params(pitches)))]
         found = [g for g in found if g is not None]
         if not found:
             raise NoReachableGrasp("the expert found no reachable grasp from home")

@@ -22,7 +22,7 @@ import numpy as np
 import pinocchio as pin
 
 from cip_tamp.cip.grasps import ObjectGrasp
-from cip_tamp.cip.reachability import ReachConfig
+from cip_tamp.cip.reachability import ReachConfig, grasp_solutions
 from cip_tamp.errors import CipTampError
 from cip_tamp.motion import (
     ApproachBlocked,
@@ -38,15 +38,11 @@ from cip_tamp.scene import Cylinder, Link
 
 ROLLS = (0.0, math.pi)
 TILTS = (-0.4, 0.0, 0.4)  # rad about the bar; larger tilts put a fingertip into the door
-# The executor's reachability IK (same settings, seed and start, so the same ranked solutions): the
-# configuration a skill trains from is the one the executor's head is then asked to reach first.
-GRASP_IK = ReachConfig().ik
-
-
 GraspParams = tuple[float, float, float]  # roll, tilt, pitch (rad) of motion.handle_grasp
 
 
-class GraspCandidate(NamedTuple):
+class StartGrasp(NamedTuple):
+    """A candidate the head can reach, with the configurations a training episode starts from."""
     index: int  # into the task's candidate list (pitch-major, then roll): the initiation set's arm
     params: GraspParams
     X_WG: pin.SE3
@@ -80,8 +76,8 @@ def _usable(scene: PlanningScene, q: np.ndarray, margin: float, allowed: frozens
     return within_margin(scene, q, margin) and not scene.colliding_pairs(q, allowed)
 
 
-def reach(scene: PlanningScene, profile: PlannerProfile, X_WH: pin.SE3, allowed: frozenset[str], ranked: bool,
-          i: int, pitches: tuple[float, ...] = (0.0,)) -> GraspCandidate | None:
+def start_grasp(scene: PlanningScene, profile: PlannerProfile, X_WH: pin.SE3, allowed: frozenset[str], ranked: bool,
+                i: int, pitches: tuple[float, ...] = (0.0,)) -> StartGrasp | None:
     """Candidate ``i`` if the head can reach it: an IK solution (the best-ranked one for MV, else the first
     found) and its pre-grasp collision-free and the motion profile's joint-limit margin inside the
     limits (the planner refuses goals nearer), and the straight approach between them; else None."""
@@ -89,7 +85,7 @@ def reach(scene: PlanningScene, profile: PlannerProfile, X_WH: pin.SE3, allowed:
     params = candidate_params(pitches)[i]
     X_WG = handle_grasp(X_WH, *params)
     try:
-        sols = solve_ik(scene.robot, X_WG, config=GRASP_IK, rank=ranked)
+        sols = grasp_solutions(scene, X_WG, ReachConfig(rank=ranked))  # the executor's IK for its candidates
     except NoIKSolution:
         return None
     for sol in sols:
@@ -105,12 +101,12 @@ def reach(scene: PlanningScene, profile: PlannerProfile, X_WH: pin.SE3, allowed:
             line = approach_path(scene, q_pre, X_WG, profile, allowed)
         except ApproachBlocked:
             continue
-        return GraspCandidate(i, params, X_WG, line[-1], q_pre)
+        return StartGrasp(i, params, X_WG, line[-1], q_pre)
     return None
 
 
-def choose_reachable(choose: Callable[[list[int]], int], reachable: Callable[[int], GraspCandidate | None],
-                     arms: int) -> GraspCandidate:
+def choose_reachable(choose: Callable[[list[int]], int], reachable: Callable[[int], StartGrasp | None],
+                     arms: int) -> StartGrasp:
     """Ask ``choose`` (UCB, greedy or uniform) among the arms not yet found unreachable until one is.
 
     Why lazily: IK dominates a reset and the first choice is usually reachable; the result is the

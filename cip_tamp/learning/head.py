@@ -12,7 +12,7 @@ from __future__ import annotations
 from typing import Literal
 
 from cip_tamp.control import ControlLoop
-from cip_tamp.learning.grasps import GraspCandidate
+from cip_tamp.learning.grasps import StartGrasp
 from cip_tamp.motion import PlannerProfile, PlanningScene, plan_head
 from cip_tamp.motion.execute import execute_head
 
@@ -20,7 +20,7 @@ StartMode = Literal["teleport", "head"]
 
 
 def move_to_grasp(loop: ControlLoop, mode: StartMode, scene: PlanningScene, profile: PlannerProfile,
-                  grasp: GraspCandidate, allowed: frozenset[str], seed: int) -> None:
+                  grasp: StartGrasp, allowed: frozenset[str], seed: int) -> None:
     """Open hand at the grasp configuration, by ``mode``; σ's state restarts from there."""
     world = loop.world
     width = world.robot.spec.gripper.max_width
