@@ -17,8 +17,8 @@ longer registered). ``render_mode="rgb_array"``: :meth:`CipEnv.render` is a 320x
 Reset (``options`` may pin ``scene_seed``): a scene drawn from the domain, parts named in
 ``Task.preset_open`` set open, then the start: at home with the hand open (``e2e``), or at a grasp on the
 handle chosen uniformly or by the initiation set (UCB while ``learn_initiation``, else the grasp with
-the best smoothed success rate so far, see :meth:`~cip_tamp.cip.initiation.GraspInitiationSet.ranked_by_success`), with
-naive or ranked IK, reached by ``start_mode`` (see :mod:`cip_tamp.learning.head`) and closed. With
+the best smoothed success rate so far, see
+:meth:`~cip_tamp.cip.initiation.GraspInitiationSet.ranked_by_success`), with naive or ranked IK, reached by ``start_mode`` (see :mod:`cip_tamp.learning.head`) and closed. With
 ``learn_initiation`` each episode's β/B verdict is recorded in the initiation set.
 """
 
