@@ -14,8 +14,8 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from cip_tamp.action_config import WORLD_READING, ActionConfig
-from cip_tamp.cip.conditions import JointFraction
 from cip_tamp.pddl import Atom, Formula, PddlSyntaxError, free_variables, parse_atom, parse_formula
+from cip_tamp.scene.conditions import JointFraction
 from cip_tamp.schema import InvalidField, require
 
 FORMAT = 1
@@ -89,6 +89,11 @@ class SuccessTest:
 
     object: str
     joint: JointFraction
+
+    @property
+    def fraction(self) -> float:
+        """The fraction of travel π has to reach: ``at_least``, or fully open (1) if only ``at_most`` is given."""
+        return self.joint.at_least or 1.0
 
 
 @dataclass(frozen=True)

@@ -17,8 +17,8 @@ longer registered). ``render_mode="rgb_array"``: :meth:`CipEnv.render` is a 320x
 Reset (``options`` may pin ``scene_seed``): a scene drawn from the domain, parts named in
 ``Task.preset_open`` set open, then the start: at home with the hand open (``e2e``), or at a grasp on the
 handle chosen uniformly or by the initiation set (UCB while ``learn_initiation``, else the grasp with
-the best smoothed success rate so far, see :func:`~cip_tamp.learning.grasps.most_successful`), with
-naive or ranked IK, reached by ``start_mode`` (see :mod:`cip_tamp.learning.head`) and closed. With
+the best smoothed success rate so far, see
+:meth:`~cip_tamp.cip.initiation.GraspInitiationSet.ranked_by_success`), with naive or ranked IK, reached by ``start_mode`` (see :mod:`cip_tamp.learning.head`) and closed. With
 ``learn_initiation`` each episode's β/B verdict is recorded in the initiation set.
 """
 
@@ -42,12 +42,11 @@ from cip_tamp.control import (
     load_control_config,
 )
 from cip_tamp.learning.grasps import (
-    GraspCandidate,
     NoReachableGrasp,
+    StartGrasp,
     choose_reachable,
-    most_successful,
     object_grasps,
-    reach,
+    start_grasp,
 )
 from cip_tamp.learning.head import StartMode, move_to_grasp
 from cip_tamp.learning.rewards import RewardConfig, potential, reward
@@ -107,7 +106,7 @@ class CipEnv(gym.Env):
                                      stuck_steps=never if home else FailureConfig.stuck_steps)
         self.observation_space = gym.spaces.Box(-np.inf, np.inf, (len(OBSERVATION_NAMES),), np.float32)
         self.action_space = gym.spaces.Box(-1.0, 1.0, (len(ACTION_NAMES),), np.float32)
-        self.grasp: GraspCandidate | None = None
+        self.grasp: StartGrasp | None = None
         self._bind_scene()
 
     # ---- scene -----------------------------------------------------------------------------------
@@ -171,12 +170,13 @@ class CipEnv(gym.Env):
                 return self.initiation.select(available)
         elif self.ablation.ucb:
             def choose(available: list[int]) -> int:
-                return most_successful(self.initiation.bandit.successes, self.initiation.bandit.tries, available)
+                return self.initiation.ranked_by_success(available)[0]
         else:
             def choose(available: list[int]) -> int:
                 return available[int(self.np_random.integers(len(available)))]
         self.grasp = choose_reachable(
-            choose, lambda i: reach(ps, self.profile, X_WH, allowed, self.ablation.ranked_ik, i, self.task.grasp_pitches),
+            choose, lambda i: start_grasp(ps, self.profile, X_WH, allowed, self.ablation.ranked_ik, i,
+                                          self.task.grasp_pitches),
             len(self.initiation.grasps))
         move_to_grasp(self.loop, self.start_mode, ps, self.profile, self.grasp, allowed, scene_seed)
         hold = np.zeros(len(ACTION_NAMES))

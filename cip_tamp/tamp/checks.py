@@ -13,7 +13,7 @@ from collections.abc import Callable, Mapping
 from cip_tamp.cip.interface import CIP
 from cip_tamp.errors import UnknownNameError
 from cip_tamp.pddl import ROOT_TYPE, And, Atom, Formula, FormulaFold, Imply, Not, Or, Quantified
-from cip_tamp.tamp.domain import PlanningDomain, PlanningDomainError
+from cip_tamp.scene.planning_domain import PlanningDomain, PlanningDomainError
 
 
 class TypeMismatchError(PlanningDomainError):

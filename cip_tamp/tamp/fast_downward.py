@@ -20,8 +20,8 @@ from pathlib import Path
 
 from cip_tamp.cip.interface import CIP
 from cip_tamp.pddl import Formula
+from cip_tamp.scene.planning_domain import PlanningDomain
 from cip_tamp.tamp.answer import EngineAnswer, Step
-from cip_tamp.tamp.domain import PlanningDomain
 from cip_tamp.tamp.grounding import GroundedState
 from cip_tamp.tamp.pddl_task import PddlTask, write_task
 

@@ -14,8 +14,8 @@ from dataclasses import dataclass
 
 from cip_tamp.cip.interface import CIP
 from cip_tamp.pddl import ROOT_TYPE, Atom, Formula, FormulaFold, Quantified
+from cip_tamp.scene.planning_domain import PlanningDomain
 from cip_tamp.tamp.checks import require_declared_type
-from cip_tamp.tamp.domain import PlanningDomain
 from cip_tamp.tamp.grounding import GroundedState
 
 _KEYWORDS = frozenset((

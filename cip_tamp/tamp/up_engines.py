@@ -18,9 +18,9 @@ from unified_planning.shortcuts import Compiler, OneshotPlanner, get_environment
 
 from cip_tamp.cip.interface import CIP
 from cip_tamp.pddl import Formula
+from cip_tamp.scene.planning_domain import PlanningDomain
 from cip_tamp.tamp.answer import EngineAnswer
 from cip_tamp.tamp.compile import build_problem
-from cip_tamp.tamp.domain import PlanningDomain
 from cip_tamp.tamp.grounding import GroundedState
 
 # What a STRIPS-only engine needs removed, in an order in which each step's output suits the next.
