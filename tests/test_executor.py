@@ -17,9 +17,11 @@ from cip_tamp.cip.conditions import JointFraction
 from cip_tamp.cip.scripted import HandleFollower, ScriptedSkill
 from cip_tamp.cip.spec import PddlAction
 from cip_tamp.cli.run import _print_step
+from cip_tamp.control import Reason
 from cip_tamp.scene import load_domain
 from cip_tamp.tamp import SkillLibrary, load_planning_domain, parse_goal
 from cip_tamp.tamp.executor import Executor, ExecutorConfig
+from cip_tamp.tamp.report import Attempt, Failure, Phase, RunReport, StepReport, run_failure
 from cip_tamp.tamp.session import RunRequest, execute_goal
 from cip_tamp.world import World
 
@@ -151,3 +153,23 @@ def test_demo_opens_the_door_then_the_drawer_with_the_shipped_skills(tmp_path):
     assert done == ["open_door door1", "open_drawer drawer1"]
     assert report["unexpected_contacts"] == []
     assert (tmp_path / "demo" / "run.gif").stat().st_size > 10_000
+
+
+def test_phases_and_reasons_are_enums_the_report_writes_as_their_strings(tmp_path):
+    """Phases and stop reasons are enum members in the code; report.json and the one-line failure hold
+    the same strings as before (tests and users compare them), including π's reasons from control."""
+    assert [p.value for p in Phase] == ["initiation", "head", "grasp", "policy", "tail", "done"]
+    stuck = StepReport("open_door door1", attempts=[Attempt(2, 0.5, Phase.POLICY, reason=Reason.STUCK),
+                                                    Attempt(4, 0.3, Phase.HEAD, reason=Failure.NO_HEAD_PLAN)])
+    stuck.conclude()
+    assert stuck.failure_text() == "head: no_head_plan (furthest: policy)"
+    weak = StepReport("pull_drawer_weak drawer1", attempts=[Attempt(0, 0.9, Phase.POLICY, True, Reason.SUCCESS)])
+    weak.conclude()
+    weak.effects_failed("(open drawer1) does not hold")
+    assert weak.phase is Phase.TAIL and weak.failure_reason is Failure.EFFECTS_NOT_HELD
+    report = RunReport("(open drawer1)", 0, steps=[stuck, weak])
+    saved = json.loads(report.save(tmp_path / "report.json").read_text())
+    assert [(s["phase"], s["furthest_phase"], s["failure_reason"]) for s in saved["steps"]] == [
+        ("head", "policy", "no_head_plan"), ("tail", "tail", "effects_not_held")]
+    assert [a["reason"] for a in saved["steps"][0]["attempts"]] == ["stuck", "no_head_plan"]
+    assert run_failure(report) == "pull_drawer_weak drawer1 failed at tail: effects_not_held"

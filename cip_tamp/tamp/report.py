@@ -9,12 +9,36 @@ from __future__ import annotations
 import dataclasses
 import json
 from dataclasses import dataclass, field
+from enum import StrEnum
 from pathlib import Path
 from typing import Any
 
 from cip_tamp.atomic import write_bytes
+from cip_tamp.control import Reason
 
-PHASES = ("initiation", "head", "grasp", "policy", "tail", "done")
+
+class Phase(StrEnum):
+    """How far a step got, in execution order (a string: the report's JSON holds its value)."""
+
+    INITIATION = "initiation"  # ranking the part's grasps
+    HEAD = "head"  # planning and running the transit and approach to a grasp
+    GRASP = "grasp"  # closing Γ on the handle
+    POLICY = "policy"  # π running until β or B
+    TAIL = "tail"  # released and retreated: the step's effects are checked in the re-grounded world
+    DONE = "done"  # the effects hold
+
+
+class Failure(StrEnum):
+    """Why a step or an attempt stopped outside π; π's own ending is control's :class:`Reason`."""
+
+    NO_REACHABLE_GRASP = "no_reachable_grasp"
+    NO_HEAD_PLAN = "no_head_plan"
+    GRASP_FAILED = "grasp_failed"
+    EFFECTS_NOT_HELD = "effects_not_held"
+
+
+StopReason = Failure | Reason  # both are strings: the JSON holds their values; "" while nothing stopped
+_ORDER = list(Phase)
 
 
 @dataclass
@@ -22,10 +46,10 @@ class Attempt:
     """One grasp tried for a step: the furthest phase reached and, if it failed, why."""
 
     grasp: int  # index among the step's perceived candidates
-    score: float  # I(g) of the skill's initiation set, or the reachability score (manipulability × limits) without one
-    phase: str = "head"
+    score: float  # the smoothed success rate of the skill's own grasp, or the reachability score of a perceived one
+    phase: Phase = Phase.HEAD
     success: bool = False
-    reason: str = ""
+    reason: StopReason | str = ""
     detail: str = ""
     opened_fraction: float = 0.0  # the part's fraction of travel when π stopped
     policy_steps: int = 0
@@ -36,10 +60,10 @@ class Attempt:
 @dataclass
 class StepReport:
     action: str  # e.g. "open_door door1"
-    phase: str = "initiation"  # where the attempt that ended the step stopped ("done": its effects hold)
-    furthest_phase: str = "initiation"  # the furthest any of its attempts got
+    phase: Phase = Phase.INITIATION  # where the attempt that ended the step stopped (DONE: its effects hold)
+    furthest_phase: Phase = Phase.INITIATION  # the furthest any of its attempts got
     success: bool = False  # the effects hold, re-grounded from the world after the step
-    failure_reason: str = ""  # why the attempt that ended the step stopped (with phase)
+    failure_reason: StopReason | str = ""  # why the attempt that ended the step stopped (with phase)
     detail: str = ""
     grasp: dict[str, Any] | None = None  # the attempt that ended the step
     candidates: int = 0  # reachable grasps perceived
@@ -56,23 +80,28 @@ class StepReport:
         last = self.attempts[-1]
         self.success = last.success
         self.grasp = {"index": last.grasp, "score": last.score}
-        self.phase = "done" if last.success else last.phase
-        self.furthest_phase = max((a.phase for a in self.attempts), key=PHASES.index)
+        self.phase = Phase.DONE if last.success else Phase(last.phase)
+        self.furthest_phase = max((Phase(a.phase) for a in self.attempts), key=_ORDER.index)
         if self.success:
-            self.furthest_phase = "done"
+            self.furthest_phase = Phase.DONE
         else:
             self.failure_reason, self.detail = last.reason, last.detail
 
     def effects_failed(self, detail: str) -> None:
         """β held and the tail ran, but re-grounding the world does not show the step's effects."""
         self.success, self.effects_hold = False, False
-        self.phase = self.furthest_phase = "tail"
-        self.failure_reason, self.detail = "effects_not_held", detail
+        self.phase = self.furthest_phase = Phase.TAIL
+        self.failure_reason, self.detail = Failure.EFFECTS_NOT_HELD, detail
 
     def failure_text(self) -> str:
         """Where and why the step stopped: ``head: no_head_plan (furthest: policy)``."""
-        furthest = f" (furthest: {self.furthest_phase})" if self.furthest_phase != self.phase else ""
-        return f"{self.phase}: {self.failure_reason}{furthest}"
+        furthest = f" (furthest: {_text(self.furthest_phase)})" if self.furthest_phase != self.phase else ""
+        return f"{_text(self.phase)}: {_text(self.failure_reason)}{furthest}"
+
+
+def _text(value: str) -> str:
+    """An enum's value (a ``str``-mixed :class:`Reason` formats as its name on Python 3.12), else the string."""
+    return str(getattr(value, "value", value))
 
 
 @dataclass
