@@ -21,12 +21,12 @@ import pinocchio as pin
 from cip_tamp.cli.bench import import_failure
 from cip_tamp.learning.tasks import open_fraction
 from cip_tamp.motion import (
+    ArmMotions,
     MotionPlanningError,
     PlanningScene,
     handle_grasp,
     load_profile,
     plan_head,
-    plan_tail,
 )
 from cip_tamp.motion.profile import CollisionConfig
 from cip_tamp.robot import RobotModel, load_robot_spec
@@ -70,6 +70,15 @@ def _checks_per_s(scene: PlanningScene, robot: RobotModel, n: int) -> tuple[floa
     return single, len(free) / (time.perf_counter() - start)
 
 
+def _checker_figures(coal: PlanningScene, robot: RobotModel, scene: Scene, quick: bool) -> dict:
+    """Collision checks per second: coal (the scene planned in) single and batched, python-fcl alike."""
+    single, batched = _checks_per_s(coal, robot, 500 if quick else 3000)
+    fcl_single, fcl_batched = _checks_per_s(PlanningScene(robot, scene, CollisionConfig(backend="fcl")), robot,
+                                            200 if quick else 1000)
+    return {"collision_checks_per_s": float(batched), "coal_single_checks_per_s": float(single),
+            "fcl_single_checks_per_s": float(fcl_single), "fcl_batched_checks_per_s": float(fcl_batched)}
+
+
 def _pybullet_planning(transits: list[tuple[np.ndarray, np.ndarray, int, float]], disabled_links) -> dict:
     """pybullet-planning on the same transits. Its modules bind ``physicsClientId=CLIENT`` at import, so
     ``set_client`` does not reach them: one World at a time, which PyBullet numbers 0."""
@@ -104,6 +113,17 @@ def _pybullet_planning(transits: list[tuple[np.ndarray, np.ndarray, int, float]]
     return figures
 
 
+def _tail(motions: ArmMotions, q_grasp: np.ndarray, handle: str, next_handle: str | None, seed: int) -> None:
+    """The executor's tail: the retreat, then from its end the transit home or the next skill's head."""
+    motions.retreat(q_grasp, touchable(handle), seed)
+    q_end = motions.last_retreat.q_end  # where the arm is once the retreat ran
+    if next_handle is None:
+        motions.home(q_end, seed)
+    else:
+        motions.head(q_end, grasp_candidates(motions.scene.link_pose("cabinet1", next_handle)),
+                     touchable(next_handle), seed)
+
+
 def run(quick: bool = False) -> dict:
     profile = load_profile("default")
     robot = RobotModel(load_robot_spec("panda"))
@@ -134,20 +154,15 @@ def run(quick: bool = False) -> dict:
             transits.append((home, head.q_pregrasp, seed, door))
             ours.append(head.path.planning_time_s)
             direct += head.path.status == "direct"
-        X_next = None if next_handle is None else grasp_candidates(ps.link_pose("cabinet1", next_handle))
         start = time.perf_counter()
         try:
-            plan_tail(ps, head.q_grasp, profile, X_next, touchable(handle), seed,
-                      next_allowed_contact=touchable(next_handle or handle))
+            _tail(ArmMotions(ps, profile), head.q_grasp, handle, next_handle, seed)
         except MotionPlanningError as err:
             failed(err, 1)
         else:
             times.append(time.perf_counter() - start)
         checks += ps.checker.checks - c0
     ok = np.array([t for t in times if np.isfinite(t)])
-    single, batched = _checks_per_s(scenes[0], robot, 500 if quick else 3000)
-    fcl = PlanningScene(robot, domain.sample_scene(0), CollisionConfig(backend="fcl"))
-    fcl_single, fcl_batched = _checks_per_s(fcl, robot, 200 if quick else 1000)
     figures = {
         "queries": len(times),
         "success_rate": float(len(ok) / len(times)),
@@ -155,10 +170,7 @@ def run(quick: bool = False) -> dict:
         "p95_ms": float(np.percentile(ok, 95) * 1e3),
         "max_ms": float(np.max(ok) * 1e3),
         "failures": failures,
-        "collision_checks_per_s": float(batched),
-        "coal_single_checks_per_s": float(single),
-        "fcl_single_checks_per_s": float(fcl_single),
-        "fcl_batched_checks_per_s": float(fcl_batched),
+        **_checker_figures(scenes[0], robot, domain.sample_scene(0), quick),
         "checks_per_query": float(checks / max(len(ok), 1)),
         "transit_median_ms": float(np.median(ours) * 1e3),
         "transits_straight_line": f"{direct}/{len(transits)}",

@@ -1,4 +1,4 @@
-"""Plans executed in PyBullet through the joint-impedance tracker: head then tail, and stitching."""
+"""Plans executed in PyBullet through control's joint-impedance tracker: head then tail, and stitching."""
 
 from __future__ import annotations
 
@@ -6,9 +6,8 @@ import numpy as np
 import pinocchio as pin
 import pytest
 
-from cip_tamp.control import ControlLoop
-from cip_tamp.motion import PlanningScene, handle_grasp, load_profile, plan_head, plan_tail
-from cip_tamp.motion.execute import ExecutionReport, execute_head, execute_tail, open_gripper, sync_from_world
+from cip_tamp.control import ControlLoop, ExecutionReport, execute, execute_all, open_gripper
+from cip_tamp.motion import ArmMotions, PlanningScene, handle_grasp, load_profile, plan_head
 from cip_tamp.robot import RobotModel
 from cip_tamp.world import World
 
@@ -30,6 +29,10 @@ def _check(reports: list[ExecutionReport]) -> None:
             assert r.final_error < 0.005, r
 
 
+def sync_from_world(scene: PlanningScene, world: World) -> None:
+    scene.sync({name: obj.joint_positions() for name, obj in world.objects.items()})
+
+
 @pytest.fixture
 def kitchen():
     world = World.from_domain("kitchen", seed=0)
@@ -46,10 +49,12 @@ def test_head_then_tail_round_trip_never_touches_the_cabinet(kitchen, door):
     assert ps.joint_positions["cabinet1"]["door1_hinge"] == pytest.approx(door)
     head = plan_head(ps, world.arm_state()[0], _grasps(ps.link_pose("cabinet1", "door1_handle")), profile,
                      _touchable("door1"), seed=0)
-    reports = execute_head(loop, head)
+    reports = execute_all(loop, head.segments())
     assert np.linalg.norm(world.proprioception().X_WT.translation - head.X_WG.translation) < 0.005
-    tail = plan_tail(ps, world.arm_state()[0], profile, allowed_contact=_touchable("door1"), seed=0)
-    reports += execute_tail(loop, tail)
+    motions = ArmMotions(ps, profile)
+    retreat = motions.retreat(world.arm_state()[0], _touchable("door1"), seed=0)
+    reports += [open_gripper(loop), execute(loop, retreat, "retreat")]
+    reports.append(execute(loop, motions.home(world.arm_state()[0], seed=0), "transit"))
     _check(reports)
     assert np.max(np.abs(world.arm_state()[0] - np.array(world.robot.spec.home))) < 0.005
 
@@ -61,15 +66,19 @@ def test_tail_stitches_into_the_next_head(kitchen):
     sync_from_world(ps, world)
     head = plan_head(ps, world.arm_state()[0], _grasps(ps.link_pose("cabinet1", "door1_handle")), profile,
                      _touchable("door1"), seed=0)
-    reports = execute_head(loop, head)
+    reports = execute_all(loop, head.segments())
     drawer = _grasps(ps.link_pose("cabinet1", "drawer1_handle"))
-    tail = plan_tail(ps, world.arm_state()[0], profile, drawer, _touchable("door1"), seed=0,
-                     next_allowed_contact=_touchable("drawer1"))
-    assert tail.next_head is not None and np.allclose(tail.transit.waypoints[-1], tail.next_head.q_pregrasp)
-    reports += execute_tail(loop, tail)
+    motions = ArmMotions(ps, profile)
+    retreat = motions.retreat(world.arm_state()[0], _touchable("door1"), seed=0)
+    reports += [open_gripper(loop), execute(loop, retreat, "retreat")]
+    # the executor's stitching: the next head is planned after the retreat ran, yet from its planned end
+    next_head = motions.head(world.arm_state()[0], drawer, _touchable("drawer1"), seed=0)
+    assert np.array_equal(next_head.transit.waypoints[0], retreat.waypoints[-1])
+    assert np.allclose(next_head.transit.waypoints[-1], next_head.q_pregrasp)
+    reports += execute_all(loop, next_head.segments())
     _check(reports)
     # an oblique grasp of the drawer's bar (3 cm standoff) presses a fingertip on the drawer front
-    assert np.linalg.norm(world.proprioception().X_WT.translation - tail.next_head.X_WG.translation) < 0.01
+    assert np.linalg.norm(world.proprioception().X_WT.translation - next_head.X_WG.translation) < 0.01
 
 
 def test_the_hand_closes_again_after_a_tail_opened_it(kitchen):

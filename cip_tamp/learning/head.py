@@ -11,10 +11,9 @@ from __future__ import annotations
 
 from typing import Literal
 
-from cip_tamp.control import ControlLoop
+from cip_tamp.control import ControlLoop, execute_all
 from cip_tamp.learning.grasps import GraspCandidate
 from cip_tamp.motion import PlannerProfile, PlanningScene, plan_head
-from cip_tamp.motion.execute import execute_head
 
 StartMode = Literal["teleport", "head"]
 
@@ -29,5 +28,5 @@ def move_to_grasp(loop: ControlLoop, mode: StartMode, scene: PlanningScene, prof
     else:
         world.command_gripper(width)
         head = plan_head(scene, world.arm_state()[0], grasp.X_WG, profile, allowed, seed, q_grasp=grasp.q)
-        execute_head(loop, head)
+        execute_all(loop, head.segments())
     loop.reset()

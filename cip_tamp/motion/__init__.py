@@ -1,15 +1,18 @@
-"""Motion: the planning scene (pinocchio + coal / python-fcl), OMPL planning, timing, head and tail."""
+"""Motion: the planning scene (pinocchio + coal / python-fcl), OMPL planning, timing, head and tail.
+
+Planning only: it stands on its own model of the robot and scene and never asks the simulator
+(running a trajectory is :mod:`cip_tamp.control.execution`'s job)."""
 
 from cip_tamp.motion.approach import (
     HeadPlan,
-    TailPlan,
+    approach_axis,
     approach_path,
     handle_grasp,
     plan_head,
-    plan_tail,
     pregrasp_pose,
     time_path,
 )
+from cip_tamp.motion.chain import ArmMotions, Retreat, plan_clear, plan_home, plan_retreat
 from cip_tamp.motion.errors import (
     ApproachBlocked,
     Evidence,
@@ -27,9 +30,9 @@ from cip_tamp.motion.self_collision import DisabledPairs, SelfCollisionConfig, d
 from cip_tamp.motion.timing import Trajectory, time_parameterize
 
 __all__ = [
-    "ApproachBlocked", "DisabledPairs", "Evidence", "GoalInCollision", "GoalUnreachable", "HeadPlan", "JointPath",
-    "MotionPlanningError", "OutsideJointLimits", "PlannerProfile", "PlanningScene", "PlanningTimeout", "SelfCollisionConfig",
-    "StartInCollision", "TailPlan", "Trajectory", "approach_path", "available_profiles", "disabled_pairs",
-    "handle_grasp", "load_profile", "plan_head", "plan_joint_path", "plan_tail", "pregrasp_pose", "time_parameterize",
-    "time_path",
+    "ApproachBlocked", "ArmMotions", "DisabledPairs", "Evidence", "GoalInCollision", "GoalUnreachable", "HeadPlan",
+    "JointPath", "MotionPlanningError", "OutsideJointLimits", "PlannerProfile", "PlanningScene", "PlanningTimeout",
+    "Retreat", "SelfCollisionConfig", "StartInCollision", "Trajectory", "approach_axis", "approach_path",
+    "available_profiles", "disabled_pairs", "handle_grasp", "load_profile", "plan_clear", "plan_head", "plan_home",
+    "plan_joint_path", "plan_retreat", "pregrasp_pose", "time_parameterize", "time_path",
 ]

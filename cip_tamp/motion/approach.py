@@ -1,9 +1,9 @@
-"""Head and tail of a skill: transit to a pre-grasp, a straight approach, and the retreat after it.
+"""Head of a skill: transit to a pre-grasp, then a straight approach; the straight line a retreat reuses.
 
 Why straight lines near the object: the last centimetres before a grasp (and the first after
 release) must move along the approach axis, or the fingers sweep into the handle; a sampling planner
 gives no such guarantee, so those stretches are IK along a Cartesian line, checked like any motion.
-The tail of one skill plans straight into the head of the next (stitching) or back home.
+The tail (retreat, then on into the next head or home) is planned by :mod:`cip_tamp.motion.chain`.
 """
 
 from __future__ import annotations
@@ -42,15 +42,9 @@ class HeadPlan:
     q_grasp: np.ndarray
     X_WG: pin.SE3  # the grasp (of the candidates) that was planned to
 
-
-@dataclass(frozen=True)
-class TailPlan:
-    """Retreat along the approach axis, then a transit home or to the next skill's pre-grasp (``next_head``)."""
-
-    retreat: Trajectory
-    transit: Trajectory
-    q_end: np.ndarray
-    next_head: HeadPlan | None = None
+    def segments(self) -> tuple[tuple[str, Trajectory], ...]:
+        """The trajectories to run, named by phase: transit (free space), then approach (may touch)."""
+        return ("transit", self.transit), ("approach", self.approach)
 
 
 def handle_grasp(X_WH: pin.SE3, roll: float = 0.0, tilt: float = 0.0, pitch: float = 0.0) -> pin.SE3:
@@ -73,14 +67,15 @@ def time_path(scene: PlanningScene, profile: PlannerProfile, waypoints: np.ndarr
     return time_parameterize(waypoints, np.asarray(limits.velocity) * profile.timing.velocity_scale, acc)
 
 
-def _axis(profile: PlannerProfile) -> np.ndarray:
+def approach_axis(profile: PlannerProfile) -> np.ndarray:
+    """The profile's approach axis in the TCP frame, unit length (a retreat backs off along it)."""
     a = np.asarray(profile.approach.approach_axis, dtype=float)
     return a / np.linalg.norm(a)
 
 
 def pregrasp_pose(X_WG: pin.SE3, profile: PlannerProfile) -> pin.SE3:
     """The grasp backed off by the profile's pre-grasp distance along its approach axis."""
-    return X_WG * pin.SE3(np.eye(3), -profile.approach.pre_grasp_distance * _axis(profile))
+    return X_WG * pin.SE3(np.eye(3), -profile.approach.pre_grasp_distance * approach_axis(profile))
 
 
 def _inside(robot: RobotModel, margin: float) -> RobotModel:
@@ -95,7 +90,7 @@ def _blocked(evidence: Evidence, t0: float, detail: str, pairs: tuple = ()) -> A
     return ApproachBlocked(replace(evidence, elapsed_s=time.perf_counter() - t0, colliding_pairs=pairs), detail)
 
 
-def _cartesian_line(scene: PlanningScene, q0: np.ndarray, X_WG0: pin.SE3, offset_G: np.ndarray,
+def cartesian_line(scene: PlanningScene, q0: np.ndarray, X_WG0: pin.SE3, offset_G: np.ndarray,
                     profile: PlannerProfile, allowed: frozenset[str], evidence: Evidence) -> np.ndarray:
     """Joint waypoints moving the TCP from ``X_WG0`` by ``offset_G`` (gripper frame) in a straight line.
 
@@ -134,10 +129,10 @@ def approach_path(scene: PlanningScene, q_pregrasp: np.ndarray, X_WG: pin.SE3, p
 
     Why public: training starts must be grasps the executor's head can reach the same way."""
     q_pregrasp = np.asarray(q_pregrasp, dtype=float)
-    d = profile.approach.pre_grasp_distance * _axis(profile)
+    d = profile.approach.pre_grasp_distance * approach_axis(profile)
     if evidence is None:
         evidence = Evidence(q_pregrasp, X_WG, "approach", "not run", 0.0, 0)
-    return _cartesian_line(scene, q_pregrasp, pregrasp_pose(X_WG, profile), d, profile, allowed_contact, evidence)
+    return cartesian_line(scene, q_pregrasp, pregrasp_pose(X_WG, profile), d, profile, allowed_contact, evidence)
 
 
 def _ik_candidates(scene: PlanningScene, targets: Sequence[pin.SE3], q_seed: np.ndarray, profile: PlannerProfile,
@@ -213,24 +208,3 @@ def plan_head(scene: PlanningScene, q_current: np.ndarray, X_WG: pin.SE3 | Seque
                         grasps[i])
     assert failure is not None
     raise failure
-
-
-def plan_tail(scene: PlanningScene, q_grasp: np.ndarray, profile: PlannerProfile,
-              next_grasp: pin.SE3 | Sequence[pin.SE3] | None = None,
-              allowed_contact: frozenset[str] = frozenset(), seed: int = 0, q_home: np.ndarray | None = None,
-              next_allowed_contact: frozenset[str] = frozenset()) -> TailPlan:
-    """Retreat from the (opened) grasp along the approach axis, then go home (``q_home``, default the
-    spec's) or into the next head. ``allowed_contact`` names scene links the fingers may still touch
-    while retreating, ``next_allowed_contact`` those the next approach may touch."""
-    q_grasp = np.asarray(q_grasp, dtype=float)
-    evidence = Evidence(q_grasp, next_grasp, "retreat", "not run", 0.0, seed)
-    X_WG = scene.robot.forward_kinematics(q_grasp)
-    back = -profile.approach.retreat_distance * _axis(profile)
-    retreat = _cartesian_line(scene, q_grasp, X_WG, back, profile, allowed_contact, evidence)
-    q_end = retreat[-1]
-    if next_grasp is not None:
-        head = plan_head(scene, q_end, next_grasp, profile, next_allowed_contact, seed)
-        return TailPlan(time_path(scene, profile, retreat), head.transit, head.q_pregrasp, head)
-    home = np.asarray(scene.robot.spec.home if q_home is None else q_home, dtype=float)
-    path = plan_joint_path(scene, q_end, home, profile, seed)
-    return TailPlan(time_path(scene, profile, retreat), time_path(scene, profile, path.waypoints), home)

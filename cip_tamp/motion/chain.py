@@ -1,0 +1,115 @@
+"""The one planning path across a task's skills: head, retreat, the transit on, and the ways out.
+
+Why a small stateful object: a skill's tail and the next skill's head are one stitched motion -- the
+head's transit starts where the retreat was planned to end, not where the tracker happens to be -- so
+the planner remembers the last retreat until a head or a transit home leaves from it. The transit home
+is planned only when the arm is sent home (after the last skill, or to recover), never for every tail
+where the next head would throw it away. Every method returns trajectories or raises a typed
+:class:`~cip_tamp.motion.errors.MotionPlanningError`; nothing here runs a motion or reads a simulator.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+import pinocchio as pin
+
+from cip_tamp.motion.approach import HeadPlan, approach_axis, cartesian_line, plan_head, time_path
+from cip_tamp.motion.errors import Evidence, MotionPlanningError
+from cip_tamp.motion.ompl_planner import plan_joint_path
+from cip_tamp.motion.planning_scene import PlanningScene
+from cip_tamp.motion.profile import PlannerProfile
+from cip_tamp.motion.timing import Trajectory, time_parameterize
+
+HOME_PLAN_SEEDS = 3  # planner seeds tried for a transit home: near an opened door free space is narrow
+STITCH_TOLERANCE = 0.05  # rad: the arm this close to a retreat's planned end moves on from that end
+
+
+@dataclass(frozen=True)
+class Retreat:
+    """The tail's motion: the open hand backed off along the approach axis from where it let go."""
+
+    trajectory: Trajectory
+    q_end: np.ndarray
+    seed: int  # the tail's seed: the transit home from here is planned with it
+
+
+def plan_retreat(scene: PlanningScene, q_grasp: np.ndarray, profile: PlannerProfile,
+                 allowed_contact: frozenset[str] = frozenset(), seed: int = 0) -> Retreat:
+    """The straight retreat from the (opened) grasp; ``allowed_contact`` names scene links the fingers
+    may still touch while leaving. Raises :class:`~cip_tamp.motion.errors.ApproachBlocked`."""
+    q_grasp = np.asarray(q_grasp, dtype=float)
+    evidence = Evidence(q_grasp, None, "retreat", "not run", 0.0, seed)
+    back = -profile.approach.retreat_distance * approach_axis(profile)
+    line = cartesian_line(scene, q_grasp, scene.robot.forward_kinematics(q_grasp), back, profile, allowed_contact,
+                          evidence)
+    return Retreat(time_path(scene, profile, line), line[-1], seed)
+
+
+def plan_home(scene: PlanningScene, q_start: np.ndarray, profile: PlannerProfile, seed: int = 0,
+              tries: int = HOME_PLAN_SEEDS) -> Trajectory:
+    """A timed transit home, trying ``tries`` planner seeds from ``seed`` (RRT may miss a narrow
+    passage); the last failure is raised."""
+    home = np.asarray(scene.robot.spec.home, dtype=float)
+    failure: MotionPlanningError | None = None
+    for k in range(tries):
+        try:
+            return time_path(scene, profile, plan_joint_path(scene, q_start, home, profile, seed + k).waypoints)
+        except MotionPlanningError as err:
+            failure = err
+    assert failure is not None
+    raise failure
+
+
+def plan_clear(scene: PlanningScene, q: np.ndarray, seed: int, speed: float = 0.25) -> Trajectory | None:
+    """A slow straight move to the nearest free configuration (:meth:`PlanningScene.nearest_free`) if
+    ``q`` collides in the planning scene (a contact phase can end with the wrist folded against itself
+    or the forearm against the door it opened); None if ``q`` is free or nothing free is near."""
+    if scene.is_free(q):
+        return None
+    q_free = scene.nearest_free(q, seed)
+    if q_free is None:
+        return None
+    limits = scene.robot.spec.limits
+    return time_parameterize(np.stack([q, q_free]), speed * np.asarray(limits.velocity),
+                             np.asarray(limits.acceleration or limits.velocity))
+
+
+class ArmMotions:
+    """Plans the arm's motions between skills, remembering the last retreat (see the module's why)."""
+
+    def __init__(self, scene: PlanningScene, profile: PlannerProfile) -> None:
+        self.scene, self.profile = scene, profile
+        self.last_retreat: Retreat | None = None
+
+    def _at_retreat_end(self, q_now: np.ndarray) -> Retreat | None:
+        """The last retreat if the arm is at its planned end (the tracker ends within mm of it)."""
+        r = self.last_retreat
+        return r if r is not None and np.max(np.abs(np.asarray(q_now) - r.q_end)) < STITCH_TOLERANCE else None
+
+    def head(self, q_now: np.ndarray, X_WG: pin.SE3 | Sequence[pin.SE3], allowed_contact: frozenset[str] = frozenset(),
+             seed: int = 0, q_grasp: np.ndarray | None = None) -> HeadPlan:
+        """:func:`plan_head` from the last retreat's end (the stitched transit) or from ``q_now``; the
+        arm leaves the retreat along it. A failure keeps the retreat (the arm has not moved)."""
+        retreat = self._at_retreat_end(q_now)
+        start = np.asarray(q_now, dtype=float) if retreat is None else retreat.q_end
+        head = plan_head(self.scene, start, X_WG, self.profile, allowed_contact, seed, q_grasp)
+        self.last_retreat = None
+        return head
+
+    def retreat(self, q_now: np.ndarray, allowed_contact: frozenset[str] = frozenset(), seed: int = 0) -> Trajectory:
+        """The tail's planned retreat from ``q_now``; on failure no retreat is remembered (the arm will
+        leave some other way, e.g. backed off compliantly)."""
+        self.last_retreat = None
+        self.last_retreat = plan_retreat(self.scene, q_now, self.profile, allowed_contact, seed)
+        return self.last_retreat.trajectory
+
+    def home(self, q_now: np.ndarray, seed: int = 0) -> Trajectory:
+        """The transit home from the last retreat's end (with its tail's seed) or from ``q_now``."""
+        retreat = self._at_retreat_end(q_now)
+        start, seed = (np.asarray(q_now, dtype=float), seed) if retreat is None else (retreat.q_end, retreat.seed)
+        transit = plan_home(self.scene, start, self.profile, seed)
+        self.last_retreat = None
+        return transit

@@ -1,0 +1,74 @@
+"""Which grasp a step tries next: the skill's own grasps by success rate, else perceived ones by reach.
+
+Why its own module: ranking reads the part's pose and perceives it, but moves nothing; the executor
+only asks for the next best grasp not yet tried.
+"""
+
+from __future__ import annotations
+
+from typing import NamedTuple
+
+import numpy as np
+
+from cip_tamp.cip.grasp_search import find_grasps
+from cip_tamp.cip.initiation import GraspInitiationSet
+from cip_tamp.cip.interface import CIP
+from cip_tamp.cip.reachability import ReachableGrasp, reachable_grasps
+from cip_tamp.learning.grasps import ranked_by_success, smoothed_success
+from cip_tamp.motion import PlanningScene
+from cip_tamp.perception import PerceptionError
+from cip_tamp.world import World
+
+
+class Candidate(NamedTuple):
+    grasp: ReachableGrasp
+    key: tuple  # identifies the grasp across re-perceptions (so a fallback never retries it)
+    score: float  # smoothed success rate of a skill's own grasp, or the reachability score
+
+
+def _rounded(features: np.ndarray) -> tuple:
+    """A perceived grasp's identity: its object-frame features at 1 cm / 0.1 resolution."""
+    return tuple(np.round(np.asarray(features) / np.r_[np.full(3, 0.01), np.full(6, 0.1), 0.01]).astype(int))
+
+
+def _initiation(skill: CIP) -> GraspInitiationSet | None:
+    """The skill's learned initiation set; a loaded skill keeps it as the saved data until asked."""
+    if skill.initiation is not None:
+        return skill.initiation
+    data = getattr(skill, "initiation_data", None)
+    return GraspInitiationSet.from_dict(data) if data else None
+
+
+def ranked_grasps(world: World, scene: PlanningScene, skill: CIP, part: str,
+                  tried: set[tuple]) -> tuple[list[Candidate], dict]:
+    """The reachable grasps on ``part`` as it is now, best first, without those already ``tried``.
+
+    A skill with a learned initiation set starts from its own candidates (stored in the handle's
+    frame, so they follow the part wherever it is now), ranked as its evaluation ranks them: by
+    smoothed success rate over the recorded outcomes. Without one -- or once none of its grasps is
+    left to try in this scene -- the part is perceived and its GPD-style candidates are ranked by the
+    reachability score (manipulability × joint limits).
+    """
+    initiation = _initiation(skill)
+    if initiation is not None:
+        obj, pt = world.scene.part(part)
+        X_WO = world.link_pose(obj.name, pt.handle_link)
+        home = np.asarray(world.robot.spec.home, dtype=float)  # the head finds its own IK branch
+        reach = reachable_grasps(scene, initiation.grasps, X_WO, q_start=home)
+        by_index = {r.index: r for r in reach.reachable if ("skill", r.index) not in tried}
+        wins, tries = initiation.bandit.successes, initiation.bandit.tries
+        rate = smoothed_success(wins, tries)
+        ranked = [Candidate(by_index[i], ("skill", i), float(rate[i]))
+                  for i in ranked_by_success(wins, tries, list(by_index))]
+        if ranked:
+            return ranked, reach.rejected
+        # None of the skill's own grasps is (or is any longer) usable here: perceive new ones, which
+        # π has not trained from -- a fallback, ranked by reachability.
+    try:
+        search = find_grasps(world, scene, part)
+    except PerceptionError as err:  # e.g. the arm hides the part from every view: nothing to rank
+        return [], {"perception": str(err)}
+    ranked = [Candidate(r, ("perceived", _rounded(search.grasps[r.index].features())), r.score)
+              for r in search.reachable]
+    ranked = [c for c in ranked if c.key not in tried]
+    return sorted(ranked, key=lambda c: -c.score), search.rejected

@@ -1,0 +1,57 @@
+"""The contact part of an attempt: Γ closes on the handle, then π runs until β or B.
+
+Why apart from the executor: this is what a skill does once the head has put the hand at its grasp --
+the executor only decides which grasp, and moves the arm there and away.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from cip_tamp.cip.interface import CIP
+from cip_tamp.cip.runner import PolicyPhase, follow_through, run_policy
+from cip_tamp.control import ControlLoop, FailureConfig
+from cip_tamp.errors import CipTampError
+from cip_tamp.tamp.executor_config import ExecutorConfig
+from cip_tamp.tamp.report import Attempt, Failure, Phase
+
+
+class SkillNotExecutable(CipTampError):
+    """A registered skill that can be planned with but not run (no policy bound)."""
+
+
+def executable(skill: CIP) -> CIP:
+    """The skill with a policy to run: loaded skills get their MLP bound from the saved weights."""
+    if skill.policy is not None:
+        return skill
+    from cip_tamp.learning.skill_io import bind_policy  # torch is only needed to execute learned skills
+
+    try:
+        return bind_policy(skill)
+    except CipTampError as err:
+        raise SkillNotExecutable(f"skill '{skill.spec.name}' cannot be executed: {err}") from None
+
+
+def grasp_and_run(loop: ControlLoop, skill: CIP, part: str, config: ExecutorConfig, attempt: Attempt) -> None:
+    """Close Γ, check the handle is held, run π (past β by the release margin: letting go moves a part
+    back a little); ``attempt`` records the phase reached, why it stopped and how far the part opened."""
+    attempt.phase = Phase.GRASP
+    close = np.zeros(13)
+    close[12] = 1.0
+    for _ in range(config.close_steps):
+        loop.step(close)
+    success_fraction = skill.spec.success.joint.at_least or 1.0
+    phase = PolicyPhase(loop, part, success_fraction,
+                        FailureConfig(timeout_steps=config.policy_timeout_steps), skill.spec.action.config)
+    if not phase.held():
+        attempt.reason, attempt.detail = Failure.GRASP_FAILED, "the fingers did not close on the handle"
+    else:
+        attempt.phase = Phase.POLICY
+        result, attempt.policy_steps = run_policy(phase, skill.policy)
+        attempt.success = result.verdict.success
+        if attempt.success:
+            attempt.policy_steps += follow_through(phase, skill.policy,
+                                                   min(1.0, success_fraction + config.release_margin),
+                                                   config.follow_through_steps)
+        attempt.reason, attempt.detail = result.verdict.reason, result.verdict.detail
+        attempt.opened_fraction = phase.fraction()
