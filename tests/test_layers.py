@@ -21,8 +21,8 @@ PACKAGE = Path(__file__).resolve().parents[1] / "cip_tamp"
 RANK = {"robot": 0, "scene": 1, "world": 2, "control": 3, "perception": 4, "motion": 5, "cip": 6,
         "learning": 7, "tamp": 7, "cli": 8}
 # Pairs of (importer, imported) that are forbidden although the rank allows them. The motion layer plans
-# with its own model, not the simulator: add ("motion", "world") here once motion's execution has moved.
-FORBIDDEN: set[tuple[str, str]] = set()
+# with its own model, not the simulator.
+FORBIDDEN: set[tuple[str, str]] = {("motion", "world")}
 
 
 def _imports(path: Path) -> list[tuple[int, str]]:
