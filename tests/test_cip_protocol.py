@@ -18,7 +18,10 @@ from cip_tamp.cip.skill_file import load_skill, save_skill
 from cip_tamp.cip.spec import SkillSpec
 from cip_tamp.learning.grasps import object_grasps
 from cip_tamp.tamp import SkillLibrary, load_planning_domain
-from cip_tamp.tamp.executor import Executor, SkillNotExecutable, _bound
+from cip_tamp.tamp.executor import Executor
+from cip_tamp.tamp.grasp_choice import ranked_grasps
+from cip_tamp.tamp.skill_attempt import SkillNotExecutable
+from cip_tamp.tamp.skill_attempt import executable as _bound
 from cip_tamp.world import World
 
 
@@ -67,7 +70,8 @@ def test_the_executor_ranks_a_user_initiation_set_by_its_own_ranking():
         order = list(range(len(grasps)))[::-1]  # the user's own preference: last candidate first
         skill = UserCip(_drawer_spec(), lambda observation: np.zeros(13), UserInitiation(grasps, order))
         executor = Executor(world, SkillLibrary([skill]), load_planning_domain("kitchen"))
-        ranked, _ = executor._ranked_grasps(skill, "drawer1", set())
+        executor._sync()
+        ranked, _ = ranked_grasps(world, executor.planning_scene, skill, "drawer1", set())
     assert len(ranked) >= 2, "too few reachable grasps among the skill's own candidates to rank"
     indices = [c.grasp.index for c in ranked]
     assert indices == [i for i in order if i in indices]
