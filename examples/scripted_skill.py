@@ -14,7 +14,7 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-from cip_tamp.action_config import ACTION_FRAMES, ActionConfig, ActionFrame
+from cip_tamp.action_config import ACTION_FRAMES, ACTION_NAMES, ActionConfig, ActionFrame
 from cip_tamp.cip import spec_from_dict
 from cip_tamp.cip.observation import OBSERVATION_NAMES
 from cip_tamp.cip.scripted import HandleFollower, ScriptedSkill
@@ -23,8 +23,6 @@ from cip_tamp.tamp import SkillLibrary, load_planning_domain, parse_goal
 from cip_tamp.tamp.executor import Executor
 from cip_tamp.tamp.report import RunReport
 from cip_tamp.world import World
-
-ACTION_NAMES = ["dx", "dy", "dz", "rx", "ry", "rz", "kpx", "kpy", "kpz", "krx", "kry", "krz", "gripper"]
 
 
 def scripted_open_drawer(frame: ActionFrame = "world") -> ScriptedSkill:
@@ -37,7 +35,7 @@ def scripted_open_drawer(frame: ActionFrame = "world") -> ScriptedSkill:
                  "add": ["(open ?o)"], "delete": ["(closed ?o)"]},
         "success": {"object": "o", "joint": {"at_least": 0.8}},
         "observation": {"dim": len(OBSERVATION_NAMES), "names": list(OBSERVATION_NAMES)},
-        "action": {"dim": len(ACTION_NAMES), "names": ACTION_NAMES, "config": to_dict(reading)},
+        "action": {"dim": len(ACTION_NAMES), "names": list(ACTION_NAMES), "config": to_dict(reading)},
         "components": {"policy": {"kind": "scripted", "class": "HandleFollower"}},
     })
     return ScriptedSkill(spec, HandleFollower(reading=reading))

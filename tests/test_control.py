@@ -27,13 +27,7 @@ from cip_tamp.control import (
     osc_torque,
 )
 from cip_tamp.errors import ConfigError
-from cip_tamp.robot import RobotModel, load_robot_spec
 from cip_tamp.schema import from_dict
-
-
-@pytest.fixture(scope="module")
-def panda() -> RobotModel:
-    return RobotModel(load_robot_spec("panda"))
 
 
 @pytest.fixture(scope="module")
@@ -248,3 +242,16 @@ def test_control_config_loads_and_rejects_bad_values():
         from_dict(ControlConfig, {"safety": {"sigma1": 0.1}}, "x.yaml")
     with pytest.raises(ConfigError, match="action.max_translatoin.*unknown key"):
         from_dict(ControlConfig, {"action": {"max_translatoin": 0.1}}, "x.yaml")
+
+
+def test_the_action_layout_has_one_home_and_close_action_closes_the_gripper():
+    """Names, size, gripper index and the closing action are defined once (action_config), so a
+    skill file, the env's action space and the executor's closing step cannot disagree."""
+    from cip_tamp.action_config import ACTION_DIM, ACTION_NAMES, GRIPPER, close_action
+    from cip_tamp.learning import ACTION_NAMES as learning_names
+
+    assert learning_names is ACTION_NAMES and len(ACTION_NAMES) == ACTION_DIM and ACTION_NAMES[GRIPPER] == "gripper"
+    a = close_action()
+    assert a.shape == (ACTION_DIM,) and a[GRIPPER] == 1.0 and np.count_nonzero(a) == 1
+    target = decode_action(a, pin.SE3.Identity())
+    assert target.gripper == 1.0 and np.allclose(target.X_WD.homogeneous, np.eye(4))

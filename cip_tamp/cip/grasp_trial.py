@@ -15,6 +15,7 @@ from typing import NamedTuple
 import numpy as np
 import pinocchio as pin
 
+from cip_tamp.action_config import TRIAL_CLOSE_STEPS
 from cip_tamp.cip.grasp_search import GraspSearch
 from cip_tamp.cip.initiation import GraspInitiationSet, Outcome
 from cip_tamp.control import ControlLoop, encode_action
@@ -25,7 +26,7 @@ _STIFF = np.full(3, 300.0)
 
 @dataclass(frozen=True)
 class TrialConfig:
-    close_steps: int = 10  # control steps (20 Hz) to close Γ
+    close_steps: int = TRIAL_CLOSE_STEPS  # control steps (20 Hz) to close Γ
     pull: float = 0.015  # m, back along the approach axis
     pull_steps: int = 10  # control steps to pull
     max_slip: float = 0.01  # m the handle may move in the hand

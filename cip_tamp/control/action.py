@@ -1,7 +1,7 @@
 """The 13-D action every CIP policy acts through, and its mapping to an OSC target.
 
 Layout of ``a ∈ [−1, 1]¹³``: Δ position (3), Δ orientation as an axis-angle (3), diagonal position
-stiffness (3), diagonal rotation stiffness (3), gripper (1; > 0 closes), read as its
+stiffness (3), diagonal rotation stiffness (3), gripper (1; > 0 closes) -- ``ACTION_NAMES`` -- read as its
 :class:`~cip_tamp.action_config.ActionConfig` says: stiffness from ``min_stiffness`` at −1 to
 ``max_stiffness`` at +1, the first twelve entries in an :data:`ActionFrame`, ``"world"`` (the robot
 base's axes), ``"tcp"`` (the hand's own axes at the measured pose, stiffness included: its diagonal
@@ -33,10 +33,8 @@ from typing import NamedTuple
 import numpy as np
 import pinocchio as pin
 
-from cip_tamp.action_config import WORLD_READING, ActionConfig
+from cip_tamp.action_config import ACTION_DIM, GRIPPER, WORLD_READING, ActionConfig
 from cip_tamp.errors import CipTampError
-
-ACTION_DIM = 13
 
 
 class ActionError(CipTampError):
@@ -71,7 +69,7 @@ def _checked(action: np.ndarray) -> np.ndarray:
 
 # Half a turn about the approach axis (TCP z) negates the hand's x and y: Δx, Δy, ωx, ωy change sign,
 # the diagonal stiffnesses do not.
-_MIRROR = np.array([-1.0, -1.0, 1.0, -1.0, -1.0, 1.0] + [1.0] * 7)
+_MIRROR = np.array([-1.0, -1.0, 1.0, -1.0, -1.0, 1.0] + [1.0] * (ACTION_DIM - 6))
 
 
 def grip_mirrored(R_WT: np.ndarray, R_WH: np.ndarray) -> bool:
@@ -96,8 +94,8 @@ def decode_action(action: np.ndarray, X_WT: pin.SE3, config: ActionConfig = WORL
     if config.frame != "world":
         R = X_WT.rotation
         return OSCTarget(pin.SE3(np.dot(R, pin.exp3(dr)), X_WT.translation + np.dot(R, dp)), stiffness,
-                         float(a[12]), R.copy())
-    return OSCTarget(pin.SE3(np.dot(pin.exp3(dr), X_WT.rotation), X_WT.translation + dp), stiffness, float(a[12]))
+                         float(a[GRIPPER]), R.copy())
+    return OSCTarget(pin.SE3(np.dot(pin.exp3(dr), X_WT.rotation), X_WT.translation + dp), stiffness, float(a[GRIPPER]))
 
 
 def encode_action(

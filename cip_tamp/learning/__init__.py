@@ -4,7 +4,9 @@ experts for demonstrations, the trainer (checkpoints, exact resume, metrics), sk
 Importing it registers the environments with Gymnasium; ``gymnasium.make("cip_tamp.learning:<id>")``
 imports it for you (Gymnasium >= 1.0 loads no plugin entry points, so there is no import-free way)."""
 
-from cip_tamp.learning.envs import ACTION_NAMES, OBSERVATION_NAMES, CipEnv, env_id, register_envs
+from cip_tamp.action_config import ACTION_NAMES
+from cip_tamp.cip.observation import OBSERVATION_NAMES
+from cip_tamp.learning.envs import CipEnv, env_id, register_envs
 from cip_tamp.learning.experts import ArticulationExpert
 from cip_tamp.learning.replay import Batch, ReplayBuffer
 from cip_tamp.learning.rewards import RewardConfig

@@ -5,7 +5,7 @@ robot base frame) and orientation (6: the first two columns of R), gripper width
 taxels (2 × 3, N/40), the part's fraction of travel (1; 0 closed, 1 open) and its joint velocity (1),
 and the handle's position relative to the TCP (3, m). Action: the 13-D impedance action of
 :mod:`cip_tamp.control.action` in [−1, 1], read with the robot's scales and stiffness floor in
-``action_frame`` (:data:`ACTION_FRAME`, the hand's axes, by default; the env's ``reading``). Control at
+``action_frame`` (:data:`~cip_tamp.action_config.TRAINING_FRAME`, the hand's axes, by default; the env's ``reading``). Control at
 20 Hz; an episode ends on β (success), on B (joint limit, contact lost, stuck -- terminated) or after ``Task.horizon`` steps (truncated, 5 s; twice
 that from home, where the arm must reach and grasp first).
 
@@ -30,7 +30,7 @@ from typing import ClassVar
 import gymnasium as gym
 import numpy as np
 
-from cip_tamp.action_config import ActionFrame
+from cip_tamp.action_config import ACTION_DIM, GRASP_CLOSE_STEPS, TRAINING_FRAME, ActionFrame, close_action
 from cip_tamp.cip.initiation import GraspInitiationSet
 from cip_tamp.cip.observation import OBSERVATION_NAMES, policy_observation
 from cip_tamp.cip.runner import PolicyPhase
@@ -57,12 +57,8 @@ from cip_tamp.scene import Link
 from cip_tamp.world import World
 from cip_tamp.world.recorder import overview_camera
 
-ACTION_NAMES: tuple[str, ...] = ("dx", "dy", "dz", "rx", "ry", "rz", "kpx", "kpy", "kpz", "krx", "kry", "krz",
-                                 "gripper")
-CLOSE_STEPS = 8  # control steps holding still while Γ closes on the handle
 PRESET_FRACTION = 0.9  # where preset-open parts are put (above the 'open' predicate's 0.8)
 HOME_HORIZON_FACTOR = 2  # a start at home must also reach and grasp: twice the steps (the expert needs ~55)
-ACTION_FRAME: ActionFrame = "tcp"  # what policies train in unless told otherwise (TrainArgs, SweepArgs too)
 SCENE_DRAWS = 20  # scene draws tried before giving up on finding a reachable grasp
 ENV_VERSION = 1  # bumped whenever an env's behaviour changes (v1: the hand's axes by default)
 RENDER_SIZE = (320, 240)  # width, height of render()'s image
@@ -83,7 +79,7 @@ class CipEnv(gym.Env):
 
     def __init__(self, task_name: str, ablation_name: str, start_mode: StartMode = "teleport",
                  reward_config: RewardConfig | None = None, learn_initiation: bool = True,
-                 robot: str = "panda", ucb_c: float = 1.0, action_frame: ActionFrame = ACTION_FRAME,
+                 robot: str = "panda", ucb_c: float = 1.0, action_frame: ActionFrame = TRAINING_FRAME,
                  render_mode: str | None = None) -> None:
         if render_mode is not None and render_mode not in self.metadata["render_modes"]:
             raise ValueError(f"render_mode {render_mode!r} is not supported; use 'rgb_array' or None")
@@ -106,7 +102,7 @@ class CipEnv(gym.Env):
                                      contact_lost_steps=never if home else FailureConfig.contact_lost_steps,
                                      stuck_steps=never if home else FailureConfig.stuck_steps)
         self.observation_space = gym.spaces.Box(-np.inf, np.inf, (len(OBSERVATION_NAMES),), np.float32)
-        self.action_space = gym.spaces.Box(-1.0, 1.0, (len(ACTION_NAMES),), np.float32)
+        self.action_space = gym.spaces.Box(-1.0, 1.0, (ACTION_DIM,), np.float32)
         self.grasp: GraspCandidate | None = None
         self._bind_scene()
 
@@ -179,10 +175,8 @@ class CipEnv(gym.Env):
             choose, lambda i: reach(ps, self.profile, X_WH, allowed, self.ablation.ranked_ik, i, self.task.grasp_pitches),
             len(self.initiation.grasps))
         move_to_grasp(self.loop, self.start_mode, ps, self.profile, self.grasp, allowed, scene_seed)
-        hold = np.zeros(len(ACTION_NAMES))
-        hold[12] = 1.0
-        for _ in range(CLOSE_STEPS):
-            self.loop.step(hold)
+        for _ in range(GRASP_CLOSE_STEPS):
+            self.loop.step(close_action())
         self.loop.safety.counters = SafetyCounters()  # count the policy's interventions only
 
     def step(self, action: np.ndarray) -> tuple[np.ndarray, float, bool, bool, dict]:

@@ -12,9 +12,10 @@ from __future__ import annotations
 import numpy as np
 import pinocchio as pin
 
+from cip_tamp.action_config import GRASP_CLOSE_STEPS
 from cip_tamp.cip.scripted import HandleFollower
 from cip_tamp.control import encode_action
-from cip_tamp.learning.envs import CLOSE_STEPS, CipEnv
+from cip_tamp.learning.envs import CipEnv
 from cip_tamp.learning.grasps import NoReachableGrasp, candidate_params, reach
 
 LEAD = 0.04  # m the handle target runs ahead along its path
@@ -72,6 +73,6 @@ class ArticulationExpert:
                 self.waypoints.pop(0)
             return encode_action(X_WT, target, kp, kr, -1.0, self.env.reading, self.env.phase.mirrored)
         self.closing += 1
-        if self.closing >= CLOSE_STEPS:
+        if self.closing >= GRASP_CLOSE_STEPS:
             self._hold()
         return encode_action(X_WT, X_WT, kp, kr, 1.0, self.env.reading, self.env.phase.mirrored)

@@ -13,13 +13,14 @@ from pathlib import Path
 import numpy as np
 import torch
 
-from cip_tamp.action_config import ActionConfig
+from cip_tamp.action_config import ACTION_NAMES, ActionConfig
 from cip_tamp.cip import Skill, SkillSpec, save_skill, spec_from_dict
+from cip_tamp.cip.observation import OBSERVATION_NAMES
 from cip_tamp.errors import CipTampError
-from cip_tamp.learning.envs import ACTION_NAMES, OBSERVATION_NAMES
 from cip_tamp.learning.tasks import Task
 from cip_tamp.learning.td3 import Actor
 from cip_tamp.schema import to_dict
+from cip_tamp.world import WorldConfig
 
 
 def skill_spec(task: Task, ablation: str, hidden: tuple[int, ...], training: dict,
@@ -34,7 +35,7 @@ def skill_spec(task: Task, ablation: str, hidden: tuple[int, ...], training: dic
         "action": {"dim": len(ACTION_NAMES), "names": list(ACTION_NAMES), "config": to_dict(reading)},
         "components": {
             "policy": {"kind": "mlp", "hidden": list(hidden), "activation": "relu", "output": "tanh"},
-            "environment": {"task": task.name, "domain": task.domain, "part": task.part, "control_hz": 20,
+            "environment": {"task": task.name, "domain": task.domain, "part": task.part, "control_hz": WorldConfig.control_hz,
                             "horizon": task.horizon, "ablation": ablation},
             "initiation": {"kind": "grasp_initiation_set", "candidates": "handle frame, roll x tilt"},
             "training": training,

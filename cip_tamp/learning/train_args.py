@@ -9,8 +9,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
-from cip_tamp.action_config import ActionFrame
-from cip_tamp.learning.envs import ACTION_FRAME
+from cip_tamp.action_config import TRAINING_FRAME, ActionFrame
 from cip_tamp.learning.head import StartMode
 from cip_tamp.learning.rewards import RewardConfig
 from cip_tamp.learning.tasks import ablation, task
@@ -41,7 +40,7 @@ class TrainArgs:
     demo_tries: int = 30  # expert episodes tried at most per 10 demonstrations wanted
     exploration_noise: float = 0.1
     ucb_c: float = 1.0  # exploration weight c of the UCB over start grasps (cip, cip_bc)
-    action_frame: ActionFrame = ACTION_FRAME  # axes the 13-D action is read in: the hand's (tcp), the hand's alike for both wrist rolls (grip), the robot base's (world)
+    action_frame: ActionFrame = TRAINING_FRAME  # axes the 13-D action is read in: the hand's (tcp), the hand's alike for both wrist rolls (grip), the robot base's (world)
     batch_size: int = 256
     demo_batch_size: int = 64
     buffer_size: int = 200_000

@@ -23,10 +23,12 @@ import numpy as np
 import torch
 from tqdm import tqdm
 
+from cip_tamp.action_config import ACTION_DIM
 from cip_tamp.atomic import write_bytes
 from cip_tamp.cip.initiation import GraspInitiationSet
+from cip_tamp.cip.observation import OBSERVATION_NAMES
 from cip_tamp.learning.checkpoint import CHECKPOINT, CheckpointError, load_checkpoint, save_checkpoint
-from cip_tamp.learning.envs import ACTION_NAMES, OBSERVATION_NAMES, CipEnv
+from cip_tamp.learning.envs import CipEnv
 from cip_tamp.learning.experts import ArticulationExpert
 from cip_tamp.learning.grasps import NoReachableGrasp
 from cip_tamp.learning.nstep import NStepWriter
@@ -82,7 +84,7 @@ class Trainer:
         self.task, self.ablation = task(args.task), ablation(args.ablation)
         torch.set_num_threads(args.threads)
         torch.manual_seed(args.seed)
-        obs_dim, act_dim = len(OBSERVATION_NAMES), len(ACTION_NAMES)
+        obs_dim, act_dim = len(OBSERVATION_NAMES), ACTION_DIM
         self.agent = TD3(obs_dim, act_dim, args.td3)
         self.buffer = ReplayBuffer(obs_dim, act_dim, args.buffer_size)
         self.demos_wanted = self.ablation.demos if args.demos < 0 else args.demos
@@ -187,8 +189,8 @@ class Trainer:
 
     def _act(self, obs: np.ndarray) -> np.ndarray:
         if self.state.env_steps < self._learning_starts():
-            return self.rng.uniform(-1.0, 1.0, len(ACTION_NAMES)).astype(np.float32)
-        a = self.agent.act(obs) + self.rng.normal(0.0, self.args.exploration_noise, len(ACTION_NAMES))
+            return self.rng.uniform(-1.0, 1.0, ACTION_DIM).astype(np.float32)
+        a = self.agent.act(obs) + self.rng.normal(0.0, self.args.exploration_noise, ACTION_DIM)
         return np.clip(a, -1.0, 1.0).astype(np.float32)
 
     def _learning_starts(self) -> int:
