@@ -19,32 +19,24 @@ from cip_tamp.cip.initiation import GraspInitiationSet, InitiationDataError
 from cip_tamp.cip.reachability import ReachConfig, reachable_grasps
 from cip_tamp.control import ControlLoop, Reason, Verdict
 from cip_tamp.motion import PlanningScene
-from cip_tamp.robot import RobotModel
 from cip_tamp.world import World
 
 PARTS = {"door": "door1", "drawer": "drawer1", "slide": "slide1", "lever": "lever1"}
 
 
-@pytest.fixture(scope="module")
-def panda_model() -> RobotModel:
-    from cip_tamp.robot import load_robot_spec
-
-    return RobotModel(load_robot_spec("panda"))
-
-
 @pytest.mark.parametrize("domain", sorted(PARTS))
-def test_perceived_grasps_pass_every_filter_and_hold(domain, panda_model):
+def test_perceived_grasps_pass_every_filter_and_hold(domain, panda):
     """The 10 best-ranked grasps of each of three scenes hold in PyBullet, 80 % of them at least (one scene
     is too few: the door's scene 0 holds 7 of 10, its scenes 1 and 2 hold 10 and 9)."""
     trials = []
     for seed in range(3):
         with World.from_domain(domain, seed=seed) as world:
-            scene = PlanningScene(panda_model, world.scene)
+            scene = PlanningScene(panda, world.scene)
             search = find_grasps(world, scene, PARTS[domain])
             assert len(search.reachable) >= 20, search.rejected
             for r in search.reachable:  # within limits and free in the planning scene, X_WG = X_WO · X_OG
-                assert panda_model.within_limits(r.ik.q) and scene.is_free(r.ik.q)
-                assert panda_model.forward_kinematics(r.ik.q).isApprox(r.X_WG, 1e-4)
+                assert panda.within_limits(r.ik.q) and scene.is_free(r.ik.q)
+                assert panda.forward_kinematics(r.ik.q).isApprox(r.X_WG, 1e-4)
                 assert search.grasps[r.index].in_world(search.X_WO).isApprox(r.X_WG, 1e-9)
             scores = [r.score for r in search.reachable]
             assert scores == sorted(scores, reverse=True)
@@ -53,20 +45,20 @@ def test_perceived_grasps_pass_every_filter_and_hold(domain, panda_model):
     assert sum(t.held for t in trials) >= 24, [(t.reason, round(t.slip, 4)) for t in trials]
 
 
-def test_grasps_follow_the_object_and_naive_ik_is_no_better(panda_model):
+def test_grasps_follow_the_object_and_naive_ik_is_no_better(panda):
     """Grasps found on one placement are reached on another placement of the same door (object frame)."""
     with World.from_domain("door", seed=0) as world:
-        search = find_grasps(world, PlanningScene(panda_model, world.scene), "door1")
+        search = find_grasps(world, PlanningScene(panda, world.scene), "door1")
         grasps = [search.grasps[r.index] for r in search.reachable[:8]]
     with World.from_domain("door", seed=3) as moved:
-        scene = PlanningScene(panda_model, moved.scene)
+        scene = PlanningScene(panda, moved.scene)
         X_WO = moved.link_pose("cabinet1", "door1_handle")
         assert not X_WO.isApprox(search.X_WO, 1e-3)
         ranked = reachable_grasps(scene, grasps, X_WO).reachable
         naive = reachable_grasps(scene, grasps, X_WO, ReachConfig(rank=False)).reachable
     assert len(ranked) >= 4
     for r in ranked:
-        assert panda_model.forward_kinematics(r.ik.q).isApprox(X_WO * grasps[r.index].X_OG, 1e-4)
+        assert panda.forward_kinematics(r.ik.q).isApprox(X_WO * grasps[r.index].X_OG, 1e-4)
     best_naive = {r.index: r.score for r in naive}
     assert all(r.score >= best_naive[r.index] - 1e-12 for r in ranked if r.index in best_naive)
 

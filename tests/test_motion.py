@@ -23,22 +23,12 @@ from cip_tamp.motion import (
     time_parameterize,
 )
 from cip_tamp.motion.resolution import bisection_order, motion_steps
-from cip_tamp.robot import IKConfig, RobotModel, load_robot_spec, solve_ik
+from cip_tamp.robot import IKConfig, solve_ik
 from cip_tamp.scene import Articulation, Box, Link, Scene, SceneObject, Shape, load_domain, pose
 from cip_tamp.schema import from_dict
 
 FAST = PlannerProfile(time_limit=0.3)
 MARGIN = PlannerProfile().joint_limit_margin
-
-
-@pytest.fixture(scope="module")
-def panda() -> RobotModel:
-    return RobotModel(load_robot_spec("panda"))
-
-
-@pytest.fixture(scope="module")
-def kitchen(panda) -> PlanningScene:
-    return PlanningScene(panda, load_domain("kitchen").sample_scene(0))
 
 
 def _boxes(name: str, boxes: list[tuple[tuple[float, float, float], tuple[float, float, float]]]) -> SceneObject:
@@ -67,39 +57,41 @@ def test_profile_loads_and_rejects_typos():
         from_dict(PlannerProfile, {"algorithm": "Dijkstra"})
 
 
-def test_resolution_bounds_cartesian_motion(panda, kitchen):
+def test_resolution_bounds_cartesian_motion(panda, kitchen_scene):
     assert sorted(bisection_order(9) * 9) == pytest.approx(range(1, 10))
     rng = np.random.default_rng(3)
     for _ in range(20):
         q1, q2 = panda.random_configuration(rng, MARGIN), panda.random_configuration(rng, MARGIN)
-        n = motion_steps(q1, q2, kitchen.lever_arms, 0.005)
+        n = motion_steps(q1, q2, kitchen_scene.lever_arms, 0.005)
         a, b = (panda.forward_kinematics(q1 + (q2 - q1) * s, "panda_hand").translation for s in (0.0, 1.0 / n))
         assert np.linalg.norm(b - a) <= 0.005
 
 
-def test_planned_paths_are_free_when_rechecked_densely(panda, kitchen):
+def test_planned_paths_are_free_when_rechecked_densely(panda, kitchen_scene):
     rng = np.random.default_rng(5)
-    free = [q for q in (panda.random_configuration(rng, MARGIN) for _ in range(60)) if kitchen.is_free(q)]
+    free = [q for q in (panda.random_configuration(rng, MARGIN) for _ in range(60))
+            if kitchen_scene.is_free(q)]
     for k in range(4):
-        path = plan_joint_path(kitchen, free[2 * k], free[2 * k + 1], PlannerProfile(try_direct=False), seed=k)
+        path = plan_joint_path(kitchen_scene, free[2 * k], free[2 * k + 1], PlannerProfile(try_direct=False), seed=k)
         for q1, q2 in zip(path.waypoints[:-1], path.waypoints[1:]):
             for s in np.linspace(0, 1, 400):  # far finer than the planner's own checks
-                assert kitchen.is_free(q1 + s * (q2 - q1))
+                assert kitchen_scene.is_free(q1 + s * (q2 - q1))
 
 
-def test_same_seed_same_path(panda, kitchen):
+def test_same_seed_same_path(panda, kitchen_scene):
     rng = np.random.default_rng(7)
-    a, b = [q for q in (panda.random_configuration(rng, MARGIN) for _ in range(20)) if kitchen.is_free(q)][:2]
+    a, b = [q for q in (panda.random_configuration(rng, MARGIN) for _ in range(20))
+            if kitchen_scene.is_free(q)][:2]
     profile = PlannerProfile(try_direct=False)
-    p1, p2 = (plan_joint_path(kitchen, a, b, profile, seed=11) for _ in range(2))
+    p1, p2 = (plan_joint_path(kitchen_scene, a, b, profile, seed=11) for _ in range(2))
     assert p1.waypoints.shape == p2.waypoints.shape and np.allclose(p1.waypoints, p2.waypoints)
 
 
 @pytest.mark.parametrize("algorithm", ["RRTConnect", "PRM", "BITstar"])
-def test_algorithms_from_the_profile(panda, kitchen, algorithm):
+def test_algorithms_from_the_profile(panda, kitchen_scene, algorithm):
     home = np.array(panda.spec.home)
     goal = home + np.array([1.2, 0.3, 0.0, 0.3, 0.0, 0.0, 0.0])
-    path = plan_joint_path(kitchen, home, goal, PlannerProfile(algorithm=algorithm, try_direct=False, time_limit=0.5))
+    path = plan_joint_path(kitchen_scene, home, goal, PlannerProfile(algorithm=algorithm, try_direct=False, time_limit=0.5))
     assert np.allclose(path.waypoints[0], home) and np.allclose(path.waypoints[-1], goal)
 
 
@@ -176,19 +168,19 @@ def test_blocked_query_times_out(panda):
     assert ev.check == "planner" and ev.elapsed_s >= 0.002 and ev.status in ("Timeout", "Approximate solution")
 
 
-def test_goal_near_a_joint_limit_is_refused(panda, kitchen):
+def test_goal_near_a_joint_limit_is_refused(panda, kitchen_scene):
     home = np.array(panda.spec.home)
     goal = home.copy()
     goal[0] = panda.upper[0] - MARGIN / 2
     with pytest.raises(OutsideJointLimits) as err:
-        plan_joint_path(kitchen, home, goal, FAST)
+        plan_joint_path(kitchen_scene, home, goal, FAST)
     assert err.value.evidence.check == "goal limits"
 
 
-def test_unreachable_goal_fails_in_ik(panda, kitchen):
+def test_unreachable_goal_fails_in_ik(panda, kitchen_scene):
     far = pin.SE3(np.eye(3), np.array([2.0, 0.0, 0.5]))
     with pytest.raises(GoalUnreachable) as err:
-        plan_head(kitchen, np.array(panda.spec.home), far, FAST, seed=2)
+        plan_head(kitchen_scene, np.array(panda.spec.home), far, FAST, seed=2)
     assert err.value.evidence.check == "ik"
 
 

@@ -15,11 +15,6 @@ from cip_tamp.robot import IKConfig, NoIKSolution, RobotModel, load_robot_spec, 
 
 
 @pytest.fixture(scope="module")
-def panda() -> RobotModel:
-    return RobotModel(load_robot_spec("panda"))
-
-
-@pytest.fixture(scope="module")
 def bullet_panda(panda):
     """A raw PyBullet Panda with joint indices looked up by name (the explicit mapping under test)."""
     cid = p.connect(p.DIRECT)

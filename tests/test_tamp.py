@@ -35,11 +35,6 @@ DOOR_OPEN = math.radians(105)
 
 
 @pytest.fixture(scope="module")
-def kitchen():
-    return load_planning_domain("kitchen")
-
-
-@pytest.fixture(scope="module")
 def library(tmp_path_factory):
     return SkillLibrary.load(write_kitchen_skills(tmp_path_factory.mktemp("skills")))
 
@@ -62,45 +57,47 @@ def test_every_domain_loads():
         assert set(domain.tests) == set(domain.predicates) and domain.types["articulated"] == "object"
 
 
-def test_grounding_uses_the_declared_tests(kitchen):
-    assert ground(kitchen, world()).facts == {("closed", "door1"), ("closed", "drawer1"), ("blocks", "door1", "drawer1")}
-    ajar = ground(kitchen, world(door=0.5 * DOOR_OPEN)).facts
+def test_grounding_uses_the_declared_tests(kitchen_domain):
+    assert ground(kitchen_domain, world()).facts == {("closed", "door1"), ("closed", "drawer1"), ("blocks", "door1", "drawer1")}
+    ajar = ground(kitchen_domain, world(door=0.5 * DOOR_OPEN)).facts
     assert ("open", "door1") not in ajar and ("closed", "door1") not in ajar
-    assert ground(kitchen, world(door=0.9 * DOOR_OPEN)).holds("open", "door1")
+    assert ground(kitchen_domain, world(door=0.9 * DOOR_OPEN)).holds("open", "door1")
 
 
-def test_grounding_from_the_scene_and_the_pybullet_world(kitchen):
+def test_grounding_from_the_scene_and_the_pybullet_world(kitchen_domain):
     from cip_tamp.world.world import World
 
     domain = load_domain("kitchen")
     view = SceneView(domain, domain.sample_scene(0))
-    assert ground(kitchen, view).facts == ground(kitchen, world()).facts
+    assert ground(kitchen_domain, view).facts == ground(kitchen_domain, world()).facts
     with World.from_domain("kitchen", seed=0) as sim:
         sim.object("cabinet1").set_joint(sim.scene.part("door1")[1].joint, 0.9 * DOOR_OPEN)
-        assert ground(kitchen, SceneView.from_world(sim)).holds("open", "door1")
+        assert ground(kitchen_domain, SceneView.from_world(sim)).holds("open", "door1")
 
 
 @pytest.mark.parametrize("engine", ["fast-downward", "pyperplan"])
-def test_kitchen_plan_door_then_drawer(kitchen, library, engine):
-    plan = plan_task(kitchen, library, world(), parse_goal("(open drawer1)"), TaskPlannerProfile((engine,)))
+def test_kitchen_plan_door_then_drawer(kitchen_domain, library, engine):
+    plan = plan_task(kitchen_domain, library, world(), parse_goal("(open drawer1)"),
+                     TaskPlannerProfile((engine,)))
     assert plan.engine == engine and steps(plan) == ["open_door door1", "open_drawer drawer1"]
     assert plan.steps[1].binding == {"o": "drawer1"}
 
 
-def test_kitchen_plan_with_the_door_already_open(kitchen, library):
-    plan = plan_task(kitchen, library, world(door=DOOR_OPEN), parse_goal("(open drawer1)"))
+def test_kitchen_plan_with_the_door_already_open(kitchen_domain, library):
+    plan = plan_task(kitchen_domain, library, world(door=DOOR_OPEN), parse_goal("(open drawer1)"))
     assert steps(plan) == ["open_drawer drawer1"]
 
 
-def test_goal_that_already_holds_gives_an_empty_plan(kitchen, library):
-    assert steps(plan_task(kitchen, library, world(drawer=0.25), parse_goal("(and (open drawer1))"))) == []
+def test_goal_that_already_holds_gives_an_empty_plan(kitchen_domain, library):
+    assert steps(plan_task(kitchen_domain, library, world(drawer=0.25),
+                           parse_goal("(and (open drawer1))"))) == []
 
 
-def test_quantified_goal_over_a_generated_scene(kitchen, library):
+def test_quantified_goal_over_a_generated_scene(kitchen_domain, library):
     objects = {f"door{i}": ArticulatedObject("door", 0.0, 0.0, DOOR_OPEN) for i in range(2)}
     objects |= {f"drawer{i}": ArticulatedObject("drawer", 0.0, 0.0, 0.25) for i in range(4)}
     relations = tuple(("blocks", f"door{i // 2}", f"drawer{i}") for i in range(4))
-    plan = plan_task(kitchen, library, WorldSnapshot(objects, relations),
+    plan = plan_task(kitchen_domain, library, WorldSnapshot(objects, relations),
                      parse_goal("(and (open drawer3) (forall (?d - drawer) (imply (blocks door0 ?d) (open ?d))))"))
     done = steps(plan)
     assert sorted(done) == ["open_door door0", "open_door door1", "open_drawer drawer0", "open_drawer drawer1",
@@ -109,21 +106,21 @@ def test_quantified_goal_over_a_generated_scene(kitchen, library):
 
 
 @pytest.mark.parametrize("variable", ["?x - articulated", "?x - object", "?x"])
-def test_quantifiers_range_over_the_objects_of_every_subtype(kitchen, variable):
+def test_quantifiers_range_over_the_objects_of_every_subtype(kitchen_domain, variable):
     """``articulated`` covers doors and drawers (and ``object`` everything), as the planner reads it:
     the executor's final goal check must not call a goal reached that is not."""
     some_open = parse_goal(f"(exists ({variable}) (open ?x))")
     all_open = parse_goal(f"(forall ({variable}) (open ?x))")
-    nothing_open, door_open = ground(kitchen, world()), ground(kitchen, world(door=DOOR_OPEN))
+    nothing_open, door_open = ground(kitchen_domain, world()), ground(kitchen_domain, world(door=DOOR_OPEN))
     assert not evaluate(some_open, nothing_open) and evaluate(some_open, door_open)
     assert not evaluate(all_open, nothing_open) and not evaluate(all_open, door_open)
-    assert evaluate(all_open, ground(kitchen, world(door=DOOR_OPEN, drawer=0.25)))
+    assert evaluate(all_open, ground(kitchen_domain, world(door=DOOR_OPEN, drawer=0.25)))
     assert evaluate(parse_goal(f"(exists ({variable}) (and (open ?x) (not (open drawer1))))"), door_open)
 
 
-def test_build_problem_is_inspectable(kitchen, library):
-    state = ground(kitchen, world())
-    problem = build_problem(kitchen, library, state, parse_goal("(open drawer1)"))
+def test_build_problem_is_inspectable(kitchen_domain, library):
+    state = ground(kitchen_domain, world())
+    problem = build_problem(kitchen_domain, library, state, parse_goal("(open drawer1)"))
     assert sorted(a.name for a in problem.actions) == ["open_door", "open_drawer"]
     assert {str(o) for o in problem.all_objects} == {"door1", "drawer1"}
 
@@ -151,51 +148,51 @@ def test_a_goal_prints_back_as_the_pddl_it_was_read_from(text):
     assert str(parse_goal(text)) == text
 
 
-def test_unknown_predicate_and_object_list_the_known_ones(kitchen, library):
+def test_unknown_predicate_and_object_list_the_known_ones(kitchen_domain, library):
     with pytest.raises(UnknownNameError, match=r"unknown predicate 'opened'; known: blocks, closed, open\. "
                                                r"Did you mean 'open'"):
-        plan_task(kitchen, library, world(), parse_goal("(opened drawer1)"))
+        plan_task(kitchen_domain, library, world(), parse_goal("(opened drawer1)"))
     with pytest.raises(UnknownNameError, match=r"unknown object in goal 'drawer2'; known: door1, drawer1"):
-        plan_task(kitchen, library, world(), parse_goal("(and (open door1) (open drawer2))"))
+        plan_task(kitchen_domain, library, world(), parse_goal("(and (open door1) (open drawer2))"))
     with pytest.raises(TypeMismatchError, match="'drawer1' is a drawer, but \\?d of 'blocks' must be a door"):
-        plan_task(kitchen, library, world(), parse_goal("(blocks drawer1 door1)"))
+        plan_task(kitchen_domain, library, world(), parse_goal("(blocks drawer1 door1)"))
 
 
-def test_unreachable_goal_names_the_facts(kitchen):
+def test_unreachable_goal_names_the_facts(kitchen_domain):
     stuck_door = spec("open_door", "door", ("(open ?o)",))  # needs its own effect: never applies
     drawer_only = SkillLibrary([Skill(open_drawer()), Skill(stuck_door)])
     with pytest.raises(UnreachableGoalError, match=r"unreachable goal fact\(s\) \(open drawer1\) ") as err:
-        plan_task(kitchen, drawer_only, world(), parse_goal("(and (open drawer1) (closed door1))"))
+        plan_task(kitchen_domain, drawer_only, world(), parse_goal("(and (open drawer1) (closed door1))"))
     assert err.value.facts == ["(open drawer1)"]
     with pytest.raises(UnreachableGoalError, match=r"\(not \(blocks door1 drawer1\)\)"):
-        plan_task(kitchen, drawer_only, world(), parse_goal("(not (blocks door1 drawer1))"))
+        plan_task(kitchen_domain, drawer_only, world(), parse_goal("(not (blocks door1 drawer1))"))
 
 
-def test_a_self_contradicting_goal_is_named_not_handed_to_the_engines(kitchen, library):
+def test_a_self_contradicting_goal_is_named_not_handed_to_the_engines(kitchen_domain, library):
     with pytest.raises(UnreachableGoalError, match=r"the goal \(and \(open drawer1\) \(not \(open drawer1\)\)\) contradicts itself .*drop one of") as err:
-        plan_task(kitchen, library, world(), parse_goal("(and (open drawer1) (not (open drawer1)))"))
+        plan_task(kitchen_domain, library, world(), parse_goal("(and (open drawer1) (not (open drawer1)))"))
     assert "\n" not in str(err.value)
 
 
-def test_missing_skill(kitchen):
+def test_missing_skill(kitchen_domain):
     with pytest.raises(MissingSkillError, match="none of the skills for domain 'kitchen' \\(open_door\\) adds "
                                                 "\\(open drawer1\\)"):
-        plan_task(kitchen, SkillLibrary([Skill(open_door())]),
+        plan_task(kitchen_domain, SkillLibrary([Skill(open_door())]),
                   world(), parse_goal("(open drawer1)"))
     with pytest.raises(MissingSkillError, match="\\(none registered\\) adds \\(open door1\\)"):
-        plan_task(kitchen, SkillLibrary(), world(), parse_goal("(open door1)"))
+        plan_task(kitchen_domain, SkillLibrary(), world(), parse_goal("(open door1)"))
 
 
-def test_a_skill_with_an_unknown_predicate_is_refused(kitchen, library):
+def test_a_skill_with_an_unknown_predicate_is_refused(kitchen_domain, library):
     bad = Skill(spec("open_door", "door", ("(not (opn ?o))",)))
     with pytest.raises(UnknownNameError, match="unknown predicate 'opn'"):
-        plan_task(kitchen, SkillLibrary([bad]), world(), parse_goal("(open door1)"))
+        plan_task(kitchen_domain, SkillLibrary([bad]), world(), parse_goal("(open door1)"))
 
 
-def test_world_that_does_not_fit_the_domain(kitchen, library):
+def test_world_that_does_not_fit_the_domain(kitchen_domain, library):
     odd = WorldSnapshot({"tap1": ArticulatedObject("tap", 0.0, 0.0, 1.0)})
     with pytest.raises(GroundingError, match="type 'tap', which domain 'kitchen' does not declare"):
-        plan_task(kitchen, library, odd, parse_goal("(open tap1)"))
+        plan_task(kitchen_domain, library, odd, parse_goal("(open tap1)"))
 
 
 def test_problem_file(tmp_path):
@@ -254,7 +251,7 @@ def test_task_profile(tmp_path):
         load_task_profile(tmp_path / "task.yaml")
 
 
-def test_falls_back_to_pyperplan_when_fast_downward_is_missing(kitchen, library, monkeypatch):
+def test_falls_back_to_pyperplan_when_fast_downward_is_missing(kitchen_domain, library, monkeypatch):
     from unified_planning.exceptions import UPNoRequestedEngineAvailableException
     from unified_planning.shortcuts import get_environment
 
@@ -267,5 +264,5 @@ def test_falls_back_to_pyperplan_when_fast_downward_is_missing(kitchen, library,
         return real(name)
 
     monkeypatch.setattr(factory, "engine", engine)
-    plan = plan_task(kitchen, library, world(), parse_goal("(open drawer1)"))
+    plan = plan_task(kitchen_domain, library, world(), parse_goal("(open drawer1)"))
     assert plan.engine == "pyperplan" and steps(plan) == ["open_door door1", "open_drawer drawer1"]

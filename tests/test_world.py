@@ -24,16 +24,10 @@ def holding(q_ref: np.ndarray):
     return lambda q, dq: model.gravity(q) + 200.0 * (q_ref - q) - 20.0 * dq
 
 
-@pytest.fixture(scope="module")
-def kitchen():
-    with World.from_domain("kitchen", seed=1) as world:
-        yield world
-
-
 @pytest.fixture()
-def fresh(kitchen):
-    kitchen.reset()
-    return kitchen
+def fresh(kitchen_world):
+    kitchen_world.reset()
+    return kitchen_world
 
 
 def pull(world: World, part: str, newtons: float, seconds: float) -> None:
@@ -61,13 +55,13 @@ def test_generated_link_poses_match_pybullet(name):
                     assert np.abs(X_sim.rotation - X_WL.rotation).max() < 1e-6, link
 
 
-def test_robot_joints_are_mapped_by_name(kitchen):
+def test_robot_joints_are_mapped_by_name(kitchen_world):
     spec = load_robot_spec("panda")
     q = np.array(spec.home) + 0.1
-    kitchen.set_arm_positions(q)
-    assert np.allclose(kitchen.arm_state()[0], q)
-    assert kitchen.robot.index.link_names[kitchen.robot.tcp] == spec.tcp_frame
-    kitchen.reset()
+    kitchen_world.set_arm_positions(q)
+    assert np.allclose(kitchen_world.arm_state()[0], q)
+    assert kitchen_world.robot.index.link_names[kitchen_world.robot.tcp] == spec.tcp_frame
+    kitchen_world.reset()
 
 
 def test_closed_door_blocks_the_drawer_and_the_catch_holds_it(fresh):
