@@ -7,16 +7,15 @@ discounted sum of its rewards; :mod:`cip_tamp.learning.nstep`). Actor, every ``p
 The Q-filter keeps cloning a demonstrated action only where the critic rates it above the policy's own,
 so poor demonstrations stop pulling the policy once it is better; dividing the RL term by mean|Q| (as in
 TD3+BC) keeps λ_BC meaningful whatever the reward scale. Then Polyak averaging of all targets. The critics
-normalise their hidden layers (``critic_layer_norm``), which kept more door runs from falling back.
+normalise their hidden layers (``critic_layer_norm``): fewer runs fall back after learning.
 Before the first episode, and for the first ``bc_warmup_steps`` env steps, the trainer updates the actor
 with plain BC (``bc_only``) while the critic learns: a critic that has seen only the demonstrations
-rated the policy's own actions above the demonstrated ones almost everywhere (the filter kept 0-9 %),
-so BC switched off and the policy drifted from the demonstrations within a few episodes. Even after
-the warm-up the critic over-rated π (mean Q(s, π(s)) 3.9 vs Q(s, a_d) 2.0 on the demonstrations), so the
-RL term is weighted down (λ_RL, as Nair et al. did) -- which alone does nothing where the filter is off
-everywhere, since Adam rescales a lone gradient -- and a small unfiltered BC anchor (λ_A) stays on:
-where the filter drops BC, π then sits ≈ λ_RL/(2λ_A) action units from the demonstration instead of
-drifting (measured: with the filter alone, 0.8 evaluation success fell to 0.0 within 70 env steps).
+rates the policy's own actions above the demonstrated ones almost everywhere, so the filter switches BC
+off and the policy drifts from the demonstrations within a few episodes. Even after the warm-up the
+critic over-rates π, so the RL term is weighted down (λ_RL, as Nair et al. did) -- which alone does
+nothing where the filter is off everywhere, since Adam rescales a lone gradient -- and a small
+unfiltered BC anchor (λ_A) stays on: where the filter drops BC, π then sits ≈ λ_RL/(2λ_A) action units
+from the demonstration instead of drifting. The figures behind each choice: docs/learning.md.
     L_π += λ_A · mean_demo ‖π(s_d) − a_d‖²
 """
 
@@ -43,8 +42,8 @@ class TD3Config:
     critic_lr: float = 3e-4
     gamma: float = 0.99
     # env steps summed per transition before the critic bootstraps, and a second, shorter window written
-    # beside each one, so the critic learns the average of a 10- and a 5-step target: without
-    # demonstrations it learned 32 of 33 task-seed runs to >= 0.8 (5-step alone 31), with them all 18
+    # beside each one, so the critic learns the average of a 10- and a 5-step target: what keeps hold of
+    # a turning handle pays off steps later, the short window still sees a first pull (docs/learning.md)
     n_step: int = 10  # env steps summed per transition (n-step returns)
     short_step: int = 5  # env steps of a second transition written beside each n-step one; 0 or >= n-step: none
     tau: float = 0.005  # Polyak rate of the targets
@@ -53,8 +52,8 @@ class TD3Config:
     policy_delay: int = 2
     rl_weight: float = 0.1  # λ_RL on the normalised Q term when there is BC (Nair et al.: 1e-3)
     bc_anchor: float = 1.0  # weight of an unfiltered BC term that bounds the drift where the filter is off
-    # layer norm before each hidden ReLU of the critics (Ball et al. 2023): without demonstrations it learned
-    # the kitchen door in 6 of 6 seeds (5 without) and ended both doors' runs higher (docs/learning.md)
+    # layer norm before each hidden ReLU of the critics (Ball et al. 2023, against over-estimated values):
+    # fewer runs fall back after learning (measured in docs/learning.md)
     critic_layer_norm: bool = True  # normalise the critics' hidden layers
     bc_weight: float = 10.0  # λ_BC; 0 switches BC off. Large: the RL term (≈1 per unit action) then
     # moves π only ≈ 1/(2λ) from a kept demo action while the critic is still poor
@@ -138,8 +137,8 @@ class TD3:
     def deployed(self) -> Actor:
         """The actor a trained skill acts with (``deployed_actor``): by default the target actor, the
         Polyak average of the online actor's weights over its last ~1/τ steps. Why: the online actor
-        swings from one evaluation to the next (a door run at 1.0, then 0.0 ten episodes later); the
-        average moves slowly, and it is the actor the critics' targets already trust."""
+        swings from one evaluation to the next; the average moves slowly, and it is the actor the
+        critics' targets already trust."""
         return self.actor_target if self.config.deployed_actor == "averaged" else self.actor
 
     def act(self, obs: np.ndarray, deployed: bool = False) -> np.ndarray:
