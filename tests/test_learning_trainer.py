@@ -20,6 +20,8 @@ from cip_tamp.cip import load_skill
 from cip_tamp.learning import OBSERVATION_NAMES, TD3Config, TrainArgs, Trainer, bind_policy, train
 from cip_tamp.learning.checkpoint import CHECKPOINT, CheckpointError, load_checkpoint
 from cip_tamp.learning.run_lock import RunFolderLock
+from cip_tamp.learning.run_record import refuse_other_options
+from cip_tamp.schema import to_dict
 
 torch.set_num_threads(1)
 
@@ -113,6 +115,24 @@ def test_resume_refuses_other_options_but_may_train_longer(tmp_path):
     (out / "run.json").write_text("[1, 2")
     with pytest.raises(CheckpointError, match="run.json: not readable JSON"):
         Trainer(small(out, resume=True))
+
+
+def test_resume_of_a_run_older_than_an_option_compares_what_it_did_or_refuses(tmp_path):
+    """A run.json from before --action-frame was trained in world axes: resuming it in the default hand's
+    axes would silently turn it into another run. An option run.json lacks is compared with the value
+    runs had before it; one without a known earlier value is refused, never ignored (train --resume and
+    sweep both ask refuse_other_options)."""
+    started = to_dict(small(tmp_path))
+    del started["action_frame"]
+    (tmp_path / "run.json").write_text(json.dumps(started))
+    with pytest.raises(CheckpointError, match="started with --action-frame world \\(given tcp\\); resume"):
+        refuse_other_options(tmp_path, to_dict(small(tmp_path, resume=True)), "resume with ...")
+    refuse_other_options(tmp_path, to_dict(small(tmp_path, resume=True, action_frame="world")), "")  # as trained
+    del started["batch_size"]
+    (tmp_path / "run.json").write_text(json.dumps(started))
+    with pytest.raises(CheckpointError, match="started with --batch-size not recorded \\(given 16\\)") as err:
+        refuse_other_options(tmp_path, to_dict(small(tmp_path, action_frame="world")), "resume with ...")
+    assert "\n" not in str(err.value)
 
 
 def test_resume_with_other_network_options_is_a_one_line_error(tmp_path):

@@ -4,6 +4,11 @@ Why one comparison: ``train --resume`` and a re-run ``sweep`` both continue (or 
 already on disk; with other options it would silently become another run, and its ``run.json`` would
 then name only the new ones. Both ask :func:`refuse_other_options`, so both refuse the same changes
 and name them the same way.
+
+A run folder older than an option has a ``run.json`` without it. Such an option is compared with the
+value that reproduces what runs before it did (:data:`BEFORE_OPTION`), so ``--resume`` of an old run
+goes on only with the options it really had; an option missing without a known earlier value is
+refused ("not recorded"), never ignored.
 """
 
 from __future__ import annotations
@@ -12,14 +17,25 @@ import json
 from pathlib import Path
 from typing import Any
 
+from cip_tamp.action_config import WORLD_READING
 from cip_tamp.learning.checkpoint import CheckpointError
 from cip_tamp.schema import option_name
 
 RUN_JSON = "run.json"  # the TrainArgs, so plots and sweeps know what a folder holds
 # options a continued run may change: how long it goes on, where it is, and how it reports
 RESUMABLE_CHANGES = frozenset({"episodes", "resume", "out", "progress"})
-# options newer than some run folders, with the value that reproduces what those runs did
-BEFORE_OPTION = {"td3_short_step": 0}
+# options newer than some run folders (docs/results), with the value that reproduces what those runs did:
+# the code's behaviour before the commit that added the option (git log -S'<field>' finds it)
+BEFORE_OPTION = {
+    "action_frame": WORLD_READING.frame,  # actions were read in world axes
+    "ucb_c": 1.0,  # the UCB's exploration weight was fixed at 1
+    "grasp_start_shaping": True,  # Φ shaped every start, from a grasp too
+    "td3_n_step": 1,  # one-step targets
+    "td3_short_step": 0,  # no second, shorter transition
+    "td3_critic_layer_norm": False,
+    "td3_deployed_actor": "online",  # the last online actor was evaluated and saved
+}
+NOT_RECORDED = "not recorded"  # an option missing from run.json without a known earlier value
 
 
 def _flatten(options: dict, prefix: str = "") -> dict:
@@ -31,10 +47,11 @@ def _flatten(options: dict, prefix: str = "") -> dict:
 
 
 def option_differences(started: dict[str, Any], given: dict[str, Any]) -> list[str]:
-    """``--ucb-c 1.0 (given 2.0)`` for each option of ``given`` a continued run may not change."""
+    """``--ucb-c 1.0 (given 2.0)`` for each option of ``given`` a continued run may not change
+    (``--ucb-c not recorded (given 2.0)`` for one its ``run.json`` lacks, see the module's docstring)."""
     was = {**BEFORE_OPTION, **_flatten(started)}
-    return [f"{option_name(k)} {was[k]} (given {v})" for k, v in _flatten(given).items()
-            if k not in RESUMABLE_CHANGES and k in was and was[k] != v]
+    return [f"{option_name(k)} {was.get(k, NOT_RECORDED)} (given {v})" for k, v in _flatten(given).items()
+            if k not in RESUMABLE_CHANGES and was.get(k, NOT_RECORDED) != v]
 
 
 def refuse_other_options(folder: Path, given: dict[str, Any], advice: str) -> None:
@@ -55,4 +72,4 @@ def refuse_other_options(folder: Path, given: dict[str, Any], advice: str) -> No
         raise CheckpointError(f"{folder}: this run was started with {', '.join(changed)}; {advice}")
 
 
-__all__ = ["BEFORE_OPTION", "RESUMABLE_CHANGES", "RUN_JSON", "option_differences", "refuse_other_options"]
+__all__ = ["BEFORE_OPTION", "NOT_RECORDED", "RESUMABLE_CHANGES", "RUN_JSON", "option_differences", "refuse_other_options"]
