@@ -58,6 +58,18 @@ def test_the_action_reading_is_kept_and_older_skills_read_as_they_were_trained(t
     assert load_skill(write_skill(tmp_path / "new", new)).spec.action.config == reading
 
 
+SHIPPED = sorted((Path(__file__).parents[1] / "skills").glob("**/skill.yaml"))
+
+
+@pytest.mark.parametrize("path", SHIPPED, ids=lambda p: p.parent.name if p.parent.parent.name == "skills"
+                         else f"{p.parent.parent.name}/{p.parent.name}")
+def test_a_shipped_skill_says_how_its_actions_are_read(path):
+    """The shipped skills were trained in world axes without a stiffness floor; each file says so itself
+    rather than by the absence of a reading, and loads with its hashes intact."""
+    assert "config" in yaml.safe_load(path.read_text())["action"], "reading left to the default"
+    assert load_skill(path.parent).spec.action.config == ActionConfig(frame="world", min_stiffness=0.0)
+
+
 def test_skill_without_weights(tmp_path):
     save_skill(tmp_path / "open_door", open_door())
     skill = load_skill(tmp_path / "open_door")

@@ -71,6 +71,12 @@ action:
   - kry
   - krz
   - gripper
+  config:
+    max_translation: 0.025
+    max_rotation: 0.25
+    max_stiffness: 300.0
+    min_stiffness: 0.0
+    frame: world
 description: open_drawer learned with TD3 (cip_bc) on the 'kitchen' domain
 components:
   policy:
