@@ -43,21 +43,7 @@ def _convert(value: Any, tp: Any, path: str) -> Any:
     if tp is Any:
         return value
     if origin in (Union, types.UnionType):
-        options = get_args(tp)
-        if value is None and type(None) in options:
-            return None
-        real = [o for o in options if o is not type(None)]
-        if len(real) == 1:
-            return _convert(value, real[0], path)
-        errors = []
-        for option in options:
-            if option is type(None):
-                continue
-            try:
-                return _convert(value, option, path)
-            except InvalidField as err:
-                errors.append(err.problem)
-        raise InvalidField(path, " or ".join(errors))
+        return _convert_union(value, get_args(tp), path)
     if origin is Literal:
         choices = get_args(tp)
         if value not in choices:
@@ -70,36 +56,58 @@ def _convert(value: Any, tp: Any, path: str) -> Any:
             raise InvalidField(path, f"expected a mapping ({tp.__name__}), got {type(value).__name__}")
         return _build(tp, value, path)
     if origin is tuple:
-        args = get_args(tp)
-        if not isinstance(value, (list, tuple)):
-            raise InvalidField(path, f"expected a list, got {type(value).__name__}")
-        if len(args) == 2 and args[1] is Ellipsis:
-            return tuple(_convert(v, args[0], f"{path}[{i}]") for i, v in enumerate(value))
-        if len(value) != len(args):
-            raise InvalidField(path, f"expected a list of {len(args)} values, got {len(value)}")
-        return tuple(_convert(v, a, f"{path}[{i}]") for i, (v, a) in enumerate(zip(value, args)))
+        return _convert_tuple(value, get_args(tp), path)
     if origin is dict:
         key_t, val_t = get_args(tp)
         if not isinstance(value, dict):
             raise InvalidField(path, f"expected a mapping, got {type(value).__name__}")
         return {_convert(k, key_t, path): _convert(v, val_t, f"{path}.{k}") for k, v in value.items()}
-    if tp is float:
-        if isinstance(value, bool) or not isinstance(value, (int, float)):
-            raise InvalidField(path, f"expected a number, got {value!r}")
-        return float(value)
-    if tp is int:
-        if isinstance(value, bool) or not isinstance(value, int):
-            raise InvalidField(path, f"expected an integer, got {value!r}")
-        return value
-    if tp is bool:
-        if not isinstance(value, bool):
-            raise InvalidField(path, f"expected true or false, got {value!r}")
-        return value
-    if tp is str:
-        if not isinstance(value, str):
-            raise InvalidField(path, f"expected a string, got {value!r}")
-        return value
+    if tp in _SCALARS:
+        return _convert_scalar(value, tp, path)
     raise TypeError(f"schema type {_type_name(tp)} at {path} is not supported")  # a programming error
+
+
+def _convert_union(value: Any, options: tuple[Any, ...], path: str) -> Any:
+    """``X | None`` as X (or None); a wider union as the first option the value converts to."""
+    if value is None and type(None) in options:
+        return None
+    real = [o for o in options if o is not type(None)]
+    if len(real) == 1:
+        return _convert(value, real[0], path)
+    errors = []
+    for option in real:
+        try:
+            return _convert(value, option, path)
+        except InvalidField as err:
+            errors.append(err.problem)
+    raise InvalidField(path, " or ".join(errors))
+
+
+def _convert_tuple(value: Any, args: tuple[Any, ...], path: str) -> tuple:
+    """``tuple[X, ...]`` of any length, or ``tuple[X, Y]`` of exactly its arguments' length."""
+    if not isinstance(value, (list, tuple)):
+        raise InvalidField(path, f"expected a list, got {type(value).__name__}")
+    if len(args) == 2 and args[1] is Ellipsis:
+        return tuple(_convert(v, args[0], f"{path}[{i}]") for i, v in enumerate(value))
+    if len(value) != len(args):
+        raise InvalidField(path, f"expected a list of {len(args)} values, got {len(value)}")
+    return tuple(_convert(v, a, f"{path}[{i}]") for i, (v, a) in enumerate(zip(value, args)))
+
+
+# what each scalar type accepts (bool is an int to Python, but ``true`` is no number in a config file)
+_SCALARS: dict[type, tuple[str, Any]] = {
+    float: ("a number", lambda v: not isinstance(v, bool) and isinstance(v, (int, float))),
+    int: ("an integer", lambda v: not isinstance(v, bool) and isinstance(v, int)),
+    bool: ("true or false", lambda v: isinstance(v, bool)),
+    str: ("a string", lambda v: isinstance(v, str)),
+}
+
+
+def _convert_scalar(value: Any, tp: type, path: str) -> Any:
+    expected, accepts = _SCALARS[tp]
+    if not accepts(value):
+        raise InvalidField(path, f"expected {expected}, got {value!r}")
+    return float(value) if tp is float else value
 
 
 def _build(cls: type[T], data: dict[str, Any], prefix: str) -> T:
