@@ -5,9 +5,10 @@ robot base frame) and orientation (6: the first two columns of R), gripper width
 taxels (2 × 3, N/40), the part's fraction of travel (1; 0 closed, 1 open) and its joint velocity (1),
 and the handle's position relative to the TCP (3, m). Action: the 13-D impedance action of
 :mod:`cip_tamp.control.action` in [−1, 1], read with the robot's scales and stiffness floor in
-``action_frame`` (:data:`~cip_tamp.action_config.TRAINING_FRAME`, the hand's axes, by default; the env's ``reading``). Control at
-20 Hz; an episode ends on β (success), on B (joint limit, contact lost, stuck -- terminated) or after ``Task.horizon`` steps (truncated, 5 s; twice
-that from home, where the arm must reach and grasp first).
+``action_frame`` (:data:`~cip_tamp.action_config.TRAINING_FRAME`, the hand's axes, by default; the env's
+``reading``). Control at 20 Hz; an episode ends on β (success), on B (joint limit, contact lost, stuck --
+terminated) or after ``Task.horizon`` steps (truncated, 5 s; twice that from home, where the arm must reach
+and grasp first).
 
 Registered as ``cip_tamp/<task>-<ablation>-v1`` when :mod:`cip_tamp.learning` is imported (or by
 ``gymnasium.make("cip_tamp.learning:<id>")``, which imports it), with the horizon as ``max_episode_steps``.
@@ -54,7 +55,7 @@ from cip_tamp.learning.rewards import RewardConfig, potential, reward
 from cip_tamp.learning.tasks import ABLATIONS, TASKS, ablation, task
 from cip_tamp.motion import PlanningScene, load_profile
 from cip_tamp.scene import Link
-from cip_tamp.world import World
+from cip_tamp.world import World, WorldConfig
 from cip_tamp.world.recorder import overview_camera
 
 PRESET_FRACTION = 0.9  # where preset-open parts are put (above the 'open' predicate's 0.8)
@@ -75,7 +76,8 @@ def episode_horizon(task_name: str, ablation_name: str) -> int:
 
 
 class CipEnv(gym.Env):
-    metadata: ClassVar[dict] = {"render_modes": ["rgb_array"], "render_fps": 20}  # fps: the 20 Hz control rate
+    # render_fps: one frame a control step
+    metadata: ClassVar[dict] = {"render_modes": ["rgb_array"], "render_fps": WorldConfig.control_hz}
 
     def __init__(self, task_name: str, ablation_name: str, start_mode: StartMode = "teleport",
                  reward_config: RewardConfig | None = None, learn_initiation: bool = True,
