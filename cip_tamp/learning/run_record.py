@@ -50,8 +50,9 @@ def option_differences(started: dict[str, Any], given: dict[str, Any]) -> list[s
     """``--ucb-c 1.0 (given 2.0)`` for each option of ``given`` a continued run may not change
     (``--ucb-c not recorded (given 2.0)`` for one its ``run.json`` lacks, see the module's docstring)."""
     was = {**BEFORE_OPTION, **_flatten(started)}
-    return [f"{option_name(k)} {was.get(k, NOT_RECORDED)} (given {v})" for k, v in _flatten(given).items()
-            if k not in RESUMABLE_CHANGES and was.get(k, NOT_RECORDED) != v]
+    changed = {k: v for k, v in _flatten(given).items()
+               if k not in RESUMABLE_CHANGES and was.get(k, NOT_RECORDED) != v}
+    return [f"{option_name(k)} {was.get(k, NOT_RECORDED)} (given {v})" for k, v in changed.items()]
 
 
 def refuse_other_options(folder: Path, given: dict[str, Any], advice: str) -> None:
@@ -72,4 +73,5 @@ def refuse_other_options(folder: Path, given: dict[str, Any], advice: str) -> No
         raise CheckpointError(f"{folder}: this run was started with {', '.join(changed)}; {advice}")
 
 
-__all__ = ["BEFORE_OPTION", "NOT_RECORDED", "RESUMABLE_CHANGES", "RUN_JSON", "option_differences", "refuse_other_options"]
+__all__ = ["BEFORE_OPTION", "NOT_RECORDED", "RESUMABLE_CHANGES", "RUN_JSON", "option_differences",
+           "refuse_other_options"]
