@@ -12,6 +12,7 @@ import time
 import numpy as np
 import torch
 
+from cip_tamp.action_config import GRIPPER
 from cip_tamp.learning import ACTION_NAMES, OBSERVATION_NAMES, TD3, CipEnv, ReplayBuffer, TD3Config
 
 
@@ -28,7 +29,7 @@ def _env_figures(task: str, ablation: str, episodes: int) -> dict:
             t0 = time.perf_counter()
             for _ in range(env.horizon):
                 a = rng.uniform(-1, 1, len(ACTION_NAMES)) * 0.2
-                a[12] = 1.0  # keep holding: longer episodes
+                a[GRIPPER] = 1.0  # keep holding: longer episodes
                 _, _, terminated, truncated, _ = env.step(a)
                 steps += 1
                 if terminated or truncated:

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+from cip_tamp.action_config import GRASP_CLOSE_STEPS
 from cip_tamp.schema import require
 
 
@@ -14,7 +15,7 @@ class ExecutorConfig:
     max_grasps: int = 5  # grasps tried (the hand sent to them) per step before replanning
     max_candidates: int = 20  # grasps planned for per step: those without a head plan cost no motion
     max_replans: int = 1
-    close_steps: int = 8  # control steps holding still while Γ closes on the handle
+    close_steps: int = GRASP_CLOSE_STEPS  # control steps holding still while Γ closes on the handle
     policy_timeout_steps: int = 300  # B's time-out for π (15 s at 20 Hz)
     # Past β, π goes on until the part is this much further open (fraction of travel), for at most
     # follow_through_steps: releasing and backing off moved kitchen parts back by up to 0.08.

@@ -6,8 +6,7 @@ the executor only decides which grasp, and moves the arm there and away.
 
 from __future__ import annotations
 
-import numpy as np
-
+from cip_tamp.action_config import close_action
 from cip_tamp.cip.interface import CIP
 from cip_tamp.cip.runnable import runnable
 from cip_tamp.cip.runner import PolicyPhase, follow_through, run_policy
@@ -34,10 +33,8 @@ def grasp_and_run(loop: ControlLoop, skill: CIP, part: str, config: ExecutorConf
     back a little); ``attempt`` records the phase reached, why it stopped and how far the part opened."""
     attempt.phase = Phase.GRASP
     loop.world.activity.phase = Phase.GRASP.value  # a recording's caption
-    close = np.zeros(13)
-    close[12] = 1.0
     for _ in range(config.close_steps):
-        loop.step(close)
+        loop.step(close_action())
     success_fraction = skill.spec.success.fraction
     phase = PolicyPhase(loop, part, success_fraction,
                         FailureConfig(timeout_steps=config.policy_timeout_steps), skill.spec.action.config)
