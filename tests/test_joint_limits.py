@@ -12,6 +12,7 @@ import dataclasses
 import numpy as np
 import pytest
 
+from cip_tamp.learning import ArticulationExpert, CipEnv
 from cip_tamp.robot.spec import load_robot_spec
 from cip_tamp.scene import Scene, load_domain
 from cip_tamp.world import World
@@ -76,3 +77,22 @@ def test_high_damping_slows_a_door_instead_of_shaking_it():
             speeds.append(abs(world.object_joint_state("door1")[1]))
         assert max(speeds) < 2.0  # the damping only ever brakes it
         assert world.object_joint_state("door1")[0] >= -TOLERANCE
+
+
+
+@pytest.mark.parametrize("seed", [1, 2])
+def test_a_joint_resting_on_its_stop_is_free_to_leave_it(seed):
+    """A stop must not pin a joint resting a hair past its limit: the slide expert's pull stayed at 0.0 of
+    travel in these scenes when every joint there was stopped, moving or not."""
+    env = CipEnv("slide", "cip_bc")
+    try:
+        expert = ArticulationExpert(env)
+        obs, _ = env.reset(seed=seed)
+        expert.reset()
+        for _ in range(env.task.horizon):
+            obs, _, terminated, truncated, info = env.step(expert(obs))
+            if terminated or truncated:
+                break
+        assert info["success"], (info["reason"], info["fraction"])
+    finally:
+        env.close()

@@ -54,8 +54,10 @@ class JointDrive:
         q, dq = p.getJointState(self.body, self.index, physicsClientId=self.client)[:2]
         after = q + (2.0 * dq - self._last_dq) * self.dt  # the velocity extrapolated: a push accelerates it
         self._last_dq = dq
-        stop = (self.joint.upper + STOP_DEPTH if after > self.joint.upper
-                else self.joint.lower - STOP_DEPTH if after < self.joint.lower else None)
+        # Only a joint moving into a limit is stopped: one resting on it (a hair past it, where the last
+        # stop left it) must stay free to leave, or the stop would pin it there against any pull.
+        stop = (self.joint.upper + STOP_DEPTH if after > self.joint.upper and dq > 0.0
+                else self.joint.lower - STOP_DEPTH if after < self.joint.lower and dq < 0.0 else None)
         if stop is not None:
             self._mode = "stop"
             self._velocity_motor((stop - q) / self.dt, STOP_FORCE)
