@@ -57,7 +57,7 @@ def test_evaluate_min_success_fails_a_lower_rate(rate, code, monkeypatch, capsys
                 "scenes": scenes, "success_rate": 0.5, "failures": {"x: policy/stuck": 1},
                 "runs_with_unexpected_contacts": 0, "median_wall_s": 1.0, "per_scene": rows}
 
-    monkeypatch.setattr(evaluation, "evaluate", two_scenes)
+    monkeypatch.setattr(evaluation, "evaluate_goal", two_scenes)
     for extra in ((), ("--json",)):
         got, out, err = run_cli(capsys, "evaluate", *KITCHEN_GOAL, "--scenes", "2",
                                 "--min-success", str(rate), *extra)

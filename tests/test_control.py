@@ -13,11 +13,11 @@ from cip_tamp.control import (
     ActionError,
     ArmDynamicsModel,
     ControlConfig,
-    Evidence,
     FailureConfig,
     Reason,
     SafetyConfig,
     SafetyEnvelope,
+    StepEvidence,
     SuccessConfig,
     Termination,
     decode_action,
@@ -217,21 +217,21 @@ def test_termination_reasons_on_plain_evidence(panda):
     home = np.array(spec.home)
     f = FailureConfig(contact_lost_steps=3, stuck_steps=4, timeout_steps=50)
     term = Termination(spec, SuccessConfig("door1", 1.2), f)
-    assert term.update(Evidence(home, 1.3, True, True)).reason is Reason.SUCCESS
+    assert term.update(StepEvidence(home, 1.3, True, True)).reason is Reason.SUCCESS
     near = home.copy()
     near[3] = spec.limits.lower[3] + math.radians(4.0)
-    v = term.update(Evidence(near, 0.1, True, True))
+    v = term.update(StepEvidence(near, 0.1, True, True))
     assert v.reason is Reason.JOINT_LIMIT and "panda_joint4" in v.detail and v.done and not v.success
     term.reset()
-    reasons = [term.update(Evidence(home, 0.1, False, False)).reason for _ in range(3)]
+    reasons = [term.update(StepEvidence(home, 0.1, False, False)).reason for _ in range(3)]
     assert reasons == [Reason.RUNNING, Reason.RUNNING, Reason.CONTACT_LOST]
     term.reset()
-    reasons = [term.update(Evidence(home, 0.1 + 1e-4 * i, True, True)).reason for i in range(4)]
+    reasons = [term.update(StepEvidence(home, 0.1 + 1e-4 * i, True, True)).reason for i in range(4)]
     assert reasons[-1] is Reason.STUCK and reasons[:3] == [Reason.RUNNING] * 3
     term.reset()
-    moving = [term.update(Evidence(home, 0.01 * i, True, True)).reason for i in range(49)]
+    moving = [term.update(StepEvidence(home, 0.01 * i, True, True)).reason for i in range(49)]
     assert set(moving) == {Reason.RUNNING}
-    assert term.update(Evidence(home, 0.5, True, True)).reason is Reason.TIMEOUT
+    assert term.update(StepEvidence(home, 0.5, True, True)).reason is Reason.TIMEOUT
 
 
 def test_control_config_loads_and_rejects_bad_values():

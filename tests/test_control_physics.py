@@ -11,10 +11,10 @@ import pytest
 from cip_tamp.control import (
     ControlConfig,
     ControlLoop,
-    Evidence,
     FailureConfig,
     Reason,
     SafetyConfig,
+    StepEvidence,
     SuccessConfig,
     Termination,
     Verdict,
@@ -176,7 +176,7 @@ def test_held_handle_stays_held_under_a_20N_pull_along_the_approach_axis(held_dr
 def _judge(world: World, term: Termination, part: Part, obj: str, pushing: bool) -> Verdict:
     """B's verdict on the world as it is now."""
     q, _ = world.arm_state()
-    ev = Evidence(q, opening(part, world.object_joint_state(part.name)[0]), bool(world.contacts(obj)), pushing)
+    ev = StepEvidence(q, opening(part, world.object_joint_state(part.name)[0]), bool(world.contacts(obj)), pushing)
     return term.update(ev)
 
 

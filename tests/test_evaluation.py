@@ -13,7 +13,7 @@ def test_evaluate_on_ray_moves_its_progress_bar_as_each_scene_arrives(capsys):
     ray = pytest.importorskip("ray")
     request = RunRequest("no_such_domain", "(open drawer1)", parse_goal("(open drawer1)"))
     try:
-        result = evaluation.evaluate(request, 2, use_ray=True)
+        result = evaluation.evaluate_goal(request, 2, use_ray=True)
     finally:
         ray.shutdown()
     assert [r["seed"] for r in result["per_scene"]] == [0, 1]

@@ -50,7 +50,7 @@ def _door_redone_then_drawer_stuck() -> RunReport:
 
 def test_run_and_evaluate_name_the_step_that_finally_failed(monkeypatch):
     monkeypatch.setattr(evaluation, "execute_goal", lambda request: _door_redone_then_drawer_stuck())
-    result = evaluation.evaluate(RunRequest("kitchen", "(open drawer1)", parse_goal("(open drawer1)")), 2,
+    result = evaluation.evaluate_goal(RunRequest("kitchen", "(open drawer1)", parse_goal("(open drawer1)")), 2,
                                  progress=False)
     assert result["failures"] == {"open_drawer drawer1 failed at policy: stuck": 2}
     report = _door_redone_then_drawer_stuck()

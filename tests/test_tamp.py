@@ -28,7 +28,7 @@ from cip_tamp.tamp import (
     read_problem_file,
 )
 from cip_tamp.tamp.compile import TypeMismatchError, build_problem
-from cip_tamp.tamp.grounding import GroundingError, evaluate
+from cip_tamp.tamp.grounding import GroundingError, holds
 from cip_tamp.tamp.scene_view import SceneView
 
 DOOR_OPEN = math.radians(105)
@@ -112,10 +112,10 @@ def test_quantifiers_range_over_the_objects_of_every_subtype(kitchen_domain, var
     some_open = parse_goal(f"(exists ({variable}) (open ?x))")
     all_open = parse_goal(f"(forall ({variable}) (open ?x))")
     nothing_open, door_open = ground(kitchen_domain, world()), ground(kitchen_domain, world(door=DOOR_OPEN))
-    assert not evaluate(some_open, nothing_open) and evaluate(some_open, door_open)
-    assert not evaluate(all_open, nothing_open) and not evaluate(all_open, door_open)
-    assert evaluate(all_open, ground(kitchen_domain, world(door=DOOR_OPEN, drawer=0.25)))
-    assert evaluate(parse_goal(f"(exists ({variable}) (and (open ?x) (not (open drawer1))))"), door_open)
+    assert not holds(some_open, nothing_open) and holds(some_open, door_open)
+    assert not holds(all_open, nothing_open) and not holds(all_open, door_open)
+    assert holds(all_open, ground(kitchen_domain, world(door=DOOR_OPEN, drawer=0.25)))
+    assert holds(parse_goal(f"(exists ({variable}) (and (open ?x) (not (open drawer1))))"), door_open)
 
 
 def test_build_problem_is_inspectable(kitchen_domain, library):

@@ -16,8 +16,8 @@ from cip_tamp.cip.observation import policy_observation
 from cip_tamp.control import (
     ActionConfig,
     ControlLoop,
-    Evidence,
     FailureConfig,
+    StepEvidence,
     SuccessConfig,
     Termination,
     Verdict,
@@ -74,7 +74,7 @@ class PolicyPhase:
         held, fraction = self.held(), self.fraction()
         self._held = held
         pushing = bool(np.max(np.abs(action[:3])) > PUSHING)
-        verdict = self.termination.update(Evidence(q, fraction * self.travel, held, pushing))
+        verdict = self.termination.update(StepEvidence(q, fraction * self.travel, held, pushing))
         return PolicyStep(verdict, fraction, held)
 
 

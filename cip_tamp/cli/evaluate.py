@@ -29,14 +29,14 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from cip_tamp.tamp.evaluation import evaluate
+    from cip_tamp.tamp.evaluation import evaluate_goal
     from cip_tamp.tamp.session import RunRequest
 
     domain, goal_text, goal = resolve_goal(args)
     config = ExecutorConfig(max_grasps=args.max_grasps)
     check_goal(domain, goal, args.skills, args.seed)
     request = RunRequest(domain, goal_text, goal, args.seed, args.skills, config=config)
-    result = evaluate(request, args.scenes, args.address, args.ray or args.address is not None,
+    result = evaluate_goal(request, args.scenes, args.address, args.ray or args.address is not None,
                       progress=not args.json)
     if args.json:
         print(json.dumps(result))

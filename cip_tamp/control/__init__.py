@@ -13,13 +13,13 @@ from cip_tamp.control.dynamics import ArmDynamics, ArmDynamicsModel, ControlTorq
 from cip_tamp.control.execution import ExecutionReport, Hold, back_off, execute, execute_all, open_gripper
 from cip_tamp.control.gripper import Grasp, GraspController, GripperConfig
 from cip_tamp.control.joint_impedance import JointImpedanceConfig, JointTrajectory, joint_impedance_torque
-from cip_tamp.control.loop import ControlConfig, ControlLoop, StepReport, load_control_config
+from cip_tamp.control.loop import ControlConfig, ControlLoop, ControlStep, load_control_config
 from cip_tamp.control.osc import OSCConfig, osc_torque, pose_error
 from cip_tamp.control.safety import SafetyConfig, SafetyCounters, SafetyEnvelope
 from cip_tamp.control.termination import (
-    Evidence,
     FailureConfig,
     Reason,
+    StepEvidence,
     SuccessConfig,
     Termination,
     Verdict,
@@ -27,10 +27,45 @@ from cip_tamp.control.termination import (
 )
 
 __all__ = [
-    "ACTION_DIM", "ACTION_FRAMES", "ActionConfig", "ActionError", "ActionFrame", "ArmDynamics", "ArmDynamicsModel", "ControlConfig",
-    "ControlLoop", "ControlTorque", "Evidence", "ExecutionReport", "FailureConfig", "Grasp", "GraspController",
-    "GripperConfig", "Hold", "JointImpedanceConfig", "JointTrajectory", "OSCConfig", "OSCTarget", "Reason",
-    "SafetyConfig", "SafetyCounters", "SafetyEnvelope", "StepReport", "SuccessConfig", "Termination",
-    "Verdict", "back_off", "decode_action", "encode_action", "execute", "execute_all", "grip_mirrored", "joint_impedance_torque", "load_control_config",
-    "open_gripper", "opening", "osc_torque", "pose_error",
+    "ACTION_DIM",
+    "ACTION_FRAMES",
+    "ActionConfig",
+    "ActionError",
+    "ActionFrame",
+    "ArmDynamics",
+    "ArmDynamicsModel",
+    "ControlConfig",
+    "ControlLoop",
+    "ControlStep",
+    "ControlTorque",
+    "ExecutionReport",
+    "FailureConfig",
+    "Grasp",
+    "GraspController",
+    "GripperConfig",
+    "Hold",
+    "JointImpedanceConfig",
+    "JointTrajectory",
+    "OSCConfig",
+    "OSCTarget",
+    "Reason",
+    "SafetyConfig",
+    "SafetyCounters",
+    "SafetyEnvelope",
+    "StepEvidence",
+    "SuccessConfig",
+    "Termination",
+    "Verdict",
+    "back_off",
+    "decode_action",
+    "encode_action",
+    "execute",
+    "execute_all",
+    "grip_mirrored",
+    "joint_impedance_torque",
+    "load_control_config",
+    "open_gripper",
+    "opening",
+    "osc_torque",
+    "pose_error",
 ]

@@ -4,7 +4,7 @@ Why its own class above ``World``: the world steps physics and reads sensors; wh
 each physics step is control's business. Per policy step the loop decodes the 13-D action at the
 measured TCP pose, applies σ's stiffness caps and commands Γ once, then for every physics substep
 reads the joints, evaluates the OSC (holding that target), passes it through σ, sends the torque
-and steps. The commanded torques are kept (``last_torque``, ``StepReport.peak_torque``): PyBullet
+and steps. The commanded torques are kept (``last_torque``, ``ControlStep.peak_torque``): PyBullet
 does not report what was commanded, and the world clips to the limits again before applying.
 Poses are in the robot base frame, which is the world frame for a robot at the origin.
 """
@@ -53,7 +53,7 @@ def load_control_config(robot: str) -> ControlConfig:
     return load_yaml(ControlConfig, path) if path.exists() else ControlConfig()
 
 
-class StepReport(NamedTuple):
+class ControlStep(NamedTuple):
     target: OSCTarget
     peak_torque: np.ndarray  # largest |τ| commanded per joint over the substeps (before the world's clip)
 
@@ -92,7 +92,7 @@ class ControlLoop:
         return tau
 
     def step(self, action: np.ndarray, disturb: Callable[[], None] | None = None,
-             reading: ActionConfig | None = None, holding: bool = False, mirrored: bool = False) -> StepReport:
+             reading: ActionConfig | None = None, holding: bool = False, mirrored: bool = False) -> ControlStep:
         """One policy step: hold the action's target for ``physics_hz / control_hz`` physics steps.
 
         ``disturb`` runs before every physics step (external forces last one step in PyBullet);
@@ -111,7 +111,7 @@ class ControlLoop:
             if i:
                 dyn = self.dynamics.at(*self.world.arm_state())
             taus.append(self._substep(self._osc(dyn), dyn, disturb))
-        return StepReport(target, np.max(np.abs(taus), axis=0))
+        return ControlStep(target, np.max(np.abs(taus), axis=0))
 
     def track(self, trajectory: JointTrajectory, settle: float = 0.0) -> np.ndarray:
         """Follow a joint trajectory with joint impedance at the physics rate (plus ``settle`` s); the

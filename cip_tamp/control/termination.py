@@ -80,7 +80,7 @@ class FailureConfig:
         require(self.stuck_progress > 0, "stuck_progress", "expected a positive displacement")
 
 
-class Evidence(NamedTuple):
+class StepEvidence(NamedTuple):
     """What one control step shows."""
 
     q: np.ndarray  # arm joints
@@ -109,7 +109,7 @@ class Termination:
         self._no_contact = 0
         self._pushing: deque[float] = deque(maxlen=self.failure.stuck_steps)
 
-    def update(self, ev: Evidence) -> Verdict:
+    def update(self, ev: StepEvidence) -> Verdict:
         """Judge one control step."""
         self.step += 1
         f = self.failure

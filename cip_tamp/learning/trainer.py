@@ -33,7 +33,7 @@ from cip_tamp.learning.experts import ArticulationExpert
 from cip_tamp.learning.grasps import NoReachableGrasp
 from cip_tamp.learning.nstep import NStepWriter
 from cip_tamp.learning.replay import ReplayBuffer
-from cip_tamp.learning.rollout import episode_seed, evaluate, run_episode
+from cip_tamp.learning.rollout import episode_seed, evaluate_policy, run_episode
 from cip_tamp.learning.run_lock import RunFolderLock
 from cip_tamp.learning.run_record import RUN_JSON, refuse_other_options
 from cip_tamp.learning.skill_io import save_trained_skill
@@ -207,7 +207,7 @@ class Trainer:
             self.agent.update(self.buffer.sample(self.rng, self.args.batch_size), demo, bc_only=warmup)
 
     def _eval_row(self, t0: float) -> dict:
-        results = evaluate(self.agent, self.args, self.env.initiation.to_dict())
+        results = evaluate_policy(self.agent, self.args, self.env.initiation.to_dict())
         done = self.state.episodes
         recent = done[-self.args.eval_every:]
         return {"episode": self.state.episode, "env_steps": self.state.env_steps,

@@ -18,10 +18,10 @@ import pinocchio as pin
 
 from cip_tamp.motion.errors import (
     ApproachBlocked,
-    Evidence,
     GoalInCollision,
     GoalUnreachable,
     MotionPlanningError,
+    PlanningEvidence,
 )
 from cip_tamp.motion.ompl_planner import JointPath, plan_joint_path, within_margin
 from cip_tamp.motion.planning_scene import PlanningScene
@@ -86,12 +86,12 @@ def _inside(robot: RobotModel, margin: float) -> RobotModel:
     return inner
 
 
-def _blocked(evidence: Evidence, t0: float, detail: str, pairs: tuple = ()) -> ApproachBlocked:
+def _blocked(evidence: PlanningEvidence, t0: float, detail: str, pairs: tuple = ()) -> ApproachBlocked:
     return ApproachBlocked(replace(evidence, elapsed_s=time.perf_counter() - t0, colliding_pairs=pairs), detail)
 
 
 def cartesian_line(scene: PlanningScene, q0: np.ndarray, X_WG0: pin.SE3, offset_G: np.ndarray,
-                    profile: PlannerProfile, allowed: frozenset[str], evidence: Evidence) -> np.ndarray:
+                    profile: PlannerProfile, allowed: frozenset[str], evidence: PlanningEvidence) -> np.ndarray:
     """Joint waypoints moving the TCP from ``X_WG0`` by ``offset_G`` (gripper frame) in a straight line.
 
     Each IK point is seeded from the last; a jump or a collision (outside ``allowed`` scene links) on
@@ -122,7 +122,7 @@ def cartesian_line(scene: PlanningScene, q0: np.ndarray, X_WG0: pin.SE3, offset_
 
 
 def approach_path(scene: PlanningScene, q_pregrasp: np.ndarray, X_WG: pin.SE3, profile: PlannerProfile,
-                  allowed_contact: frozenset[str] = frozenset(), evidence: Evidence | None = None) -> np.ndarray:
+                  allowed_contact: frozenset[str] = frozenset(), evidence: PlanningEvidence | None = None) -> np.ndarray:
     """The head's straight approach from the pre-grasp configuration to grasp ``X_WG``, as joint
     waypoints (the last is the grasp configuration the head ends in); raises :class:`ApproachBlocked`
     carrying ``evidence`` (by default: this call's inputs).
@@ -131,7 +131,7 @@ def approach_path(scene: PlanningScene, q_pregrasp: np.ndarray, X_WG: pin.SE3, p
     q_pregrasp = np.asarray(q_pregrasp, dtype=float)
     d = profile.approach.pre_grasp_distance * approach_axis(profile)
     if evidence is None:
-        evidence = Evidence(q_pregrasp, X_WG, "approach", "not run", 0.0, 0)
+        evidence = PlanningEvidence(q_pregrasp, X_WG, "approach", "not run", 0.0, 0)
     return cartesian_line(scene, q_pregrasp, pregrasp_pose(X_WG, profile), d, profile, allowed_contact, evidence)
 
 
@@ -189,8 +189,8 @@ def plan_head(scene: PlanningScene, q_current: np.ndarray, X_WG: pin.SE3 | Seque
     grasps = [X_WG] if isinstance(X_WG, pin.SE3) else list(X_WG)
     pregrasps = [pregrasp_pose(X, profile) for X in grasps]
 
-    def evidence(check: str, status: str = "not run", pairs: tuple = ()) -> Evidence:
-        return Evidence(q_current, X_WG, check, status, time.perf_counter() - t0, seed, pairs)
+    def evidence(check: str, status: str = "not run", pairs: tuple = ()) -> PlanningEvidence:
+        return PlanningEvidence(q_current, X_WG, check, status, time.perf_counter() - t0, seed, pairs)
 
     failure: MotionPlanningError | None = None
     prefer = None if q_grasp is None else np.asarray(q_grasp, dtype=float)

@@ -17,7 +17,7 @@ import numpy as np
 import pinocchio as pin
 
 from cip_tamp.motion.approach import HeadPlan, approach_axis, cartesian_line, plan_head, time_path
-from cip_tamp.motion.errors import Evidence, MotionPlanningError
+from cip_tamp.motion.errors import MotionPlanningError, PlanningEvidence
 from cip_tamp.motion.ompl_planner import plan_joint_path
 from cip_tamp.motion.planning_scene import PlanningScene
 from cip_tamp.motion.profile import PlannerProfile
@@ -41,7 +41,7 @@ def plan_retreat(scene: PlanningScene, q_grasp: np.ndarray, profile: PlannerProf
     """The straight retreat from the (opened) grasp; ``allowed_contact`` names scene links the fingers
     may still touch while leaving. Raises :class:`~cip_tamp.motion.errors.ApproachBlocked`."""
     q_grasp = np.asarray(q_grasp, dtype=float)
-    evidence = Evidence(q_grasp, None, "retreat", "not run", 0.0, seed)
+    evidence = PlanningEvidence(q_grasp, None, "retreat", "not run", 0.0, seed)
     back = -profile.approach.retreat_distance * approach_axis(profile)
     line = cartesian_line(scene, q_grasp, scene.robot.forward_kinematics(q_grasp), back, profile, allowed_contact,
                           evidence)

@@ -15,7 +15,7 @@ from cip_tamp.errors import CipTampError
 
 
 @dataclass(frozen=True)
-class Evidence:
+class PlanningEvidence:
     start: np.ndarray | None
     goal: object  # a joint vector or an SE3 target
     check: str  # which check failed: "start", "goal", "ik", "planner", "approach"
@@ -30,7 +30,7 @@ class MotionPlanningError(CipTampError):
 
     what = "motion planning failed"
 
-    def __init__(self, evidence: Evidence, detail: str = "") -> None:
+    def __init__(self, evidence: PlanningEvidence, detail: str = "") -> None:
         self.evidence = evidence
         pairs = f"; colliding: {', '.join('/'.join(p) for p in evidence.colliding_pairs[:3])}" if evidence.colliding_pairs else ""
         extra = f" ({detail})" if detail else ""

@@ -18,9 +18,9 @@ from ompl import geometric as og
 from ompl import util as ou
 
 from cip_tamp.motion.errors import (
-    Evidence,
     GoalInCollision,
     OutsideJointLimits,
+    PlanningEvidence,
     PlanningTimeout,
     StartInCollision,
 )
@@ -101,11 +101,11 @@ def validate_endpoints(scene: PlanningScene, q_start: np.ndarray, q_goal: np.nda
     The start may sit near a limit (it is where the robot is); paths then only move away from it."""
     for q, check, error, m in ((q_start, "start", StartInCollision, 0.0), (q_goal, "goal", GoalInCollision, margin)):
         if not within_margin(scene, q, m - 1e-9):
-            evidence = Evidence(q_start, q_goal, f"{check} limits", "not run", time.perf_counter() - t0, seed)
+            evidence = PlanningEvidence(q_start, q_goal, f"{check} limits", "not run", time.perf_counter() - t0, seed)
             raise OutsideJointLimits(evidence, f"{check}, margin {m:.2f} rad")
         if scene.checker.in_collision(q):
             pairs = tuple(scene.checker.colliding_pairs(q))
-            raise error(Evidence(q_start, q_goal, check, "not run", time.perf_counter() - t0, seed, pairs))
+            raise error(PlanningEvidence(q_start, q_goal, check, "not run", time.perf_counter() - t0, seed, pairs))
 
 
 def plan_joint_path(scene: PlanningScene, q_start: np.ndarray, q_goal: np.ndarray, profile: PlannerProfile,
@@ -140,7 +140,7 @@ def plan_joint_path(scene: PlanningScene, q_start: np.ndarray, q_goal: np.ndarra
     setup.setPlanner(_planner(profile, si))
     status = str(setup.solve(profile.time_limit))
     if not setup.haveExactSolutionPath():
-        evidence = Evidence(q_start, q_goal, "planner", status, time.perf_counter() - t0, seed)
+        evidence = PlanningEvidence(q_start, q_goal, "planner", status, time.perf_counter() - t0, seed)
         raise PlanningTimeout(evidence, f"{profile.algorithm}, {profile.time_limit} s")
     path = setup.getSolutionPath()
     if profile.simplify:

@@ -55,7 +55,7 @@ def _on_ray(requests: list[RunRequest], address: str | None, bar: tqdm) -> list[
     return rows
 
 
-def evaluate(request: RunRequest, scenes: int, ray_address: str | None = None, use_ray: bool = False,
+def evaluate_goal(request: RunRequest, scenes: int, ray_address: str | None = None, use_ray: bool = False,
              progress: bool = True) -> dict[str, Any]:
     """Run ``request`` on ``scenes`` consecutive scene seeds; returns the summary figures."""
     requests = [dataclasses.replace(request, seed=request.seed + k, out=None, record=False, gui=False)

@@ -34,7 +34,7 @@ from cip_tamp.pddl import Formula, Not, ground_formula
 from cip_tamp.scene.planning_domain import PlanningDomain
 from cip_tamp.tamp.executor_config import ExecutorConfig
 from cip_tamp.tamp.grasp_choice import ranked_grasps
-from cip_tamp.tamp.grounding import GroundedState, evaluate, ground
+from cip_tamp.tamp.grounding import GroundedState, ground, holds
 from cip_tamp.tamp.library import SkillLibrary
 from cip_tamp.tamp.planner import Plan, PlanningError, PlanStep, plan_task
 from cip_tamp.tamp.report import Attempt, Failure, RunReport, StepReport, run_failure
@@ -188,7 +188,7 @@ class Executor:
         state = self._state()
         effects = (*spec.add_atoms, *(Not(a) for a in spec.delete_atoms))
         return [str(ground_formula(e, state.objects, state.types, step.binding))
-                for e in effects if not evaluate(e, state, step.binding)]
+                for e in effects if not holds(e, state, step.binding)]
 
     def _away_from_home(self, tolerance: float = 0.05) -> bool:
         home = np.asarray(self.world.robot.spec.home, dtype=float)
@@ -252,7 +252,7 @@ class Executor:
                 break
             queue = list(plan.steps)
         self._go_home(self.seed)
-        report.success = not stopped and evaluate(goal, self._state())
+        report.success = not stopped and holds(goal, self._state())
         report.failure = run_failure(report)
         report.unexpected_contacts = self._touches
         report.wall_time_s = time.perf_counter() - t0

@@ -147,7 +147,7 @@ class _Holds(OverObjects[bool]):
         return any(values)
 
 
-def evaluate(formula: Formula, state: GroundedState, binding: Binding | None = None) -> bool:
+def holds(formula: Formula, state: GroundedState, binding: Binding | None = None) -> bool:
     """Does a (goal or precondition) formula hold in ``state``? Variables are bound by ``binding``
     (names without ``?``) or by a quantifier over the objects of its type and its subtypes (closed world)."""
     return _Holds(state)(formula, dict(binding or {}))
