@@ -49,4 +49,4 @@ def evaluate_policy(agent: TD3, args: TrainArgs, initiation: dict) -> list[dict]
         env.close()
 
 
-__all__ = ["EVAL_SEED", "episode_seed", "evaluate", "run_episode"]
+__all__ = ["EVAL_SEED", "episode_seed", "evaluate_policy", "run_episode"]
