@@ -2,7 +2,7 @@
 
 The plan goes to stdout one action per line with its objects (``open_door door1``), or with ``--json``
 as one JSON list of those step strings (for scripts); a summary goes to stderr. The state is grounded
-from the scene as a freshly reset world holds it (every part closed).
+from the scene as a freshly reset world holds it (its ``initial`` state; every part closed by default).
 """
 
 from __future__ import annotations

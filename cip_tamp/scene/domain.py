@@ -1,21 +1,26 @@
-"""Domains: ``domains/<name>/scene.yaml`` loaded into typed specs, and scenes sampled from them by seed."""
+"""Domains: ``domains/<name>/scene.yaml`` loaded into typed specs, and scenes sampled from them by seed.
+
+A scene file may ``extends: <domain>`` another (its top-level keys replace the base's), so a family that
+differs only in, say, its ``initial`` state reuses the base's objects without a copy.
+"""
 
 from __future__ import annotations
 
 import math
+from collections.abc import Mapping
 from dataclasses import dataclass, field, replace
 from pathlib import Path
 
 import numpy as np
 import pinocchio as pin
 
-from cip_tamp.errors import UnknownNameError
+from cip_tamp.errors import ConfigError, UnknownNameError
 from cip_tamp.paths import data_dir
 from cip_tamp.scene.articulation import Articulation, Part, pose
 from cip_tamp.scene.cabinet import CabinetSpec, build_cabinet
 from cip_tamp.scene.mechanisms import LeverSpec, SlideSpec, build_lever, build_slide
-from cip_tamp.scene.params import Value, check_value, resolve, value
-from cip_tamp.schema import load_yaml, require
+from cip_tamp.scene.params import Value, check_value, hi, resolve, value
+from cip_tamp.schema import from_dict, read_yaml, require
 
 
 @dataclass(frozen=True)
@@ -80,6 +85,15 @@ class Scene:
     domain: str
     seed: int
     objects: tuple[SceneObject, ...]
+    initial: Mapping[str, float] = field(default_factory=dict)  # part → fraction of travel at reset
+
+    def initial_positions(self) -> dict[str, float]:
+        """Joint position of every part the scene starts away from closed (the others start closed)."""
+        out = {}
+        for name, fraction in self.initial.items():
+            _, part = self.part(name)
+            out[name] = part.closed + fraction * (part.open - part.closed)
+        return out
 
     def object(self, name: str) -> SceneObject:
         for obj in self.objects:
@@ -105,18 +119,32 @@ class Domain:
     objects: tuple[ObjectSpec, ...]
     description: str = ""
     robot: str = "panda"
+    # Part name → initial joint position as a fraction of its travel (0 closed, 1 open), or a [low, high]
+    # range drawn per seed. Why a fraction, not degrees or metres: doors and drawers differ in size and
+    # range, and the predicates (open, closed) threshold the same fraction. Parts not named start closed.
+    initial: dict[str, Value] = field(default_factory=dict)
     source: str = field(default="", compare=False)
 
     def __post_init__(self) -> None:
         require(len(self.objects) >= 1, "objects", "expected at least one object")
-        names = [o.name for o in self.objects] + [n for o in self.objects for n in getattr(o, o.kind).part_names()]
+        parts = [n for o in self.objects for n in getattr(o, o.kind).part_names()]
+        names = [o.name for o in self.objects] + parts
         dup = sorted({n for n in names if names.count(n) > 1})
         require(not dup, "objects", f"object and part names must be unique; repeated: {dup}")
+        for name, fraction in self.initial.items():
+            require(name in parts, f"initial.{name}", f"not a part of this scene; expected one of {parts}")
+            check_value(fraction, f"initial.{name}", minimum=0.0, strict=False)
+            require(hi(fraction) <= 1.0, f"initial.{name}",
+                    f"expected a fraction of travel in [0, 1] (0 closed, 1 open), got {fraction}")
 
     def sample_scene(self, seed: int) -> Scene:
-        """A deterministic draw: the same seed gives the same scene."""
+        """A deterministic draw: the same seed gives the same scene. The initial state is drawn after the
+        objects (and only for ranges), so a domain without ranges there draws exactly the scenes it did."""
         rng = np.random.default_rng(seed)
-        return Scene(self.name, seed, tuple(o.sample(rng) for o in self.objects))
+        objects = tuple(o.sample(rng) for o in self.objects)
+        initial = {name: float(rng.uniform(*f)) if isinstance(f, tuple) else float(f)
+                   for name, f in self.initial.items()}
+        return Scene(self.name, seed, objects, initial)
 
 
 def domains_dir() -> Path:
@@ -127,11 +155,37 @@ def available_domains() -> list[str]:
     return sorted(p.parent.name for p in domains_dir().glob("*/scene.yaml"))
 
 
-def load_domain(name_or_path: str | Path) -> Domain:
-    """A domain by name (``kitchen``) or by path to a ``scene.yaml``."""
+def _scene_path(name_or_path: str | Path) -> Path:
     path = Path(name_or_path)
     if path.suffix not in (".yaml", ".yml"):
         path = domains_dir() / str(name_or_path) / "scene.yaml"
         if not path.exists():
             raise UnknownNameError("domain", str(name_or_path), available_domains())
-    return replace(load_yaml(Domain, path), source=str(path))
+    return path
+
+
+def _scene_data(path: Path, seen: tuple[Path, ...] = ()) -> dict:
+    """The file's mapping with its ``extends`` chain merged in (a base is checked on its own first, so an
+    error in it names the base's file)."""
+    data = read_yaml(path)
+    if not isinstance(data, dict) or "extends" not in data:
+        return data
+    data = dict(data)
+    base = data.pop("extends")
+    if not isinstance(base, str):
+        raise ConfigError(str(path), "extends", f"expected a domain name or a scene file, got {base!r}")
+    try:
+        base_path = _scene_path(path.parent / base if base.endswith((".yaml", ".yml")) else base)
+    except UnknownNameError as err:
+        raise ConfigError(str(path), "extends", str(err)) from None
+    if base_path.resolve() in seen:
+        raise ConfigError(str(path), "extends", f"'{base}' extends this file again (a cycle)")
+    base_data = _scene_data(base_path, (*seen, base_path.resolve()))
+    from_dict(Domain, base_data, str(base_path))
+    return {**base_data, **data}
+
+
+def load_domain(name_or_path: str | Path) -> Domain:
+    """A domain by name (``kitchen``) or by path to a ``scene.yaml``."""
+    path = _scene_path(name_or_path)
+    return replace(from_dict(Domain, _scene_data(path, (path.resolve(),)), str(path)), source=str(path))

@@ -4,7 +4,8 @@ Why here: the scene (``cip_tamp.scene``) describes cabinets, slides and levers; 
 typed objects and static relations. This adapter is the one place that maps the two -- a cabinet's door
 part is a ``door``, its drawer a ``drawer``, and a cabinet with both declares ``(blocks door drawer)``
 (its closed door physically stops the drawer). Joint positions come from ``positions`` (what a world
-measures) or default to each part's closed end (the state a freshly reset world starts in).
+measures) or default to the scene's initial state (what a freshly reset world starts in: each part
+closed unless the scene file's ``initial`` sets it).
 """
 
 from __future__ import annotations
@@ -42,7 +43,7 @@ class SceneView:
     def __init__(self, domain: Domain, scene: Scene, positions: Mapping[str, float] | None = None) -> None:
         self._types, self._relations = _kinds(domain)
         self._parts: dict[str, Part] = {name: part for name, (_, part) in scene.parts.items()}
-        self._positions = dict(positions or {})
+        self._positions = {**scene.initial_positions(), **(positions or {})}
         unknown = sorted(set(self._positions) - set(self._parts))
         if unknown:
             raise UnknownNameError("object", unknown[0], list(self._parts))

@@ -113,7 +113,8 @@ class World:
 
     # ---- lifecycle -------------------------------------------------------------------------------
     def reset(self, seed: int | None = None, scene: Scene | None = None) -> Scene:
-        """Robot home, objects closed; a new ``seed`` re-samples the scene from the domain (if any)."""
+        """Robot home, parts in the scene's initial state (closed unless its ``initial`` says otherwise); a new
+        ``seed`` re-samples the scene from the domain (if any)."""
         if scene is None and seed is not None and self.domain is not None and seed != self.scene.seed:
             scene = self.domain.sample_scene(seed)
         if scene is not None:
@@ -125,6 +126,8 @@ class World:
             for obj in self.objects.values():
                 for d in obj.drives:
                     obj.set_joint(d.joint.name, 0.0)
+        for part, q in self.scene.initial_positions().items():
+            self.set_object_joint(part, q)
         self.rng = np.random.default_rng(self.scene.seed if seed is None else seed)
         self.robot.reset()
         self.time = 0.0
