@@ -51,7 +51,7 @@ def steps(plan) -> list[str]:
 
 
 def test_every_domain_loads():
-    assert available_planning_domains() == ["door", "drawer", "kitchen", "lever", "slide"]
+    assert available_planning_domains() == ["door", "drawer", "kitchen", "kitchen_open", "lever", "slide"]
     for name in available_planning_domains():
         domain = load_planning_domain(name)
         assert set(domain.tests) == set(domain.predicates) and domain.types["articulated"] == "object"
