@@ -48,7 +48,7 @@ def execute(args: argparse.Namespace, domain: str, goal_text: str, goal, record:
                          ExecutorConfig(max_grasps=args.max_grasps))
     print(f"# {domain}, seed {args.seed}: executing {goal_text}", file=sys.stderr, flush=True)
     report = execute_goal(request, _print_step)
-    print("plan:")
+    print("plan:" if report.plan else "plan: none, the goal already holds (0 steps)")
     for line in report.plan:
         print(f"  {line}")
     verdict = "goal reached" if report.success else f"goal NOT reached: {report.failure}"

@@ -1,0 +1,128 @@
+"""Scenes that start in any state: ``initial`` in scene.yaml (a fraction of travel or a range per part),
+drawn with the scene's seed, set by the world at every reset, seen by the planner, and held by the physics.
+The open-start kitchen (``domains/kitchen_open``) ``extends`` the kitchen with door1 and drawer1 open."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import pytest
+from cli_fixtures import assert_refused, own_data_folder, run_cli
+
+from cip_tamp.errors import ConfigError
+from cip_tamp.scene import load_domain
+from cip_tamp.world import World
+
+SEEDS = range(4)
+REST_S = 2.0  # simulated seconds a part set open must stay put
+MAX_DRIFT = 0.02  # of its travel
+
+
+def _scene_file(tmp_path: Path, text: str, name: str = "scene.yaml") -> Path:
+    path = tmp_path / name
+    path.write_text(text)
+    return path
+
+
+@pytest.mark.parametrize(("initial", "field", "problem"), [
+    ("{door1: 1.5}", "initial.door1", "in [0, 1]"),
+    ("{door1: -0.1}", "initial.door1", ">= 0.0"),
+    ("{drawer1: [0.9, 0.2]}", "initial.drawer1", "inverted"),
+    ("{door9: 0.5}", "initial.door9", "not a part of this scene"),
+    ("{door1: open}", "initial.door1", "a number"),
+])
+def test_a_bad_initial_state_names_the_file_and_the_field(tmp_path, initial, field, problem):
+    path = _scene_file(tmp_path, f"extends: kitchen\ninitial: {initial}\n")
+    with pytest.raises(ConfigError) as err:
+        load_domain(path)
+    assert str(err.value).startswith(f"{path}: field '{field}'") and problem in str(err.value), err.value
+
+
+def test_extends_reuses_the_base_scene_and_a_bad_base_names_the_field(tmp_path):
+    own = load_domain(_scene_file(tmp_path, "extends: kitchen\nname: mine\ninitial: {door1: 0.5}\n"))
+    kitchen = load_domain("kitchen")
+    assert (own.name, own.objects, own.robot) == ("mine", kitchen.objects, kitchen.robot)
+    assert own.sample_scene(7).objects == kitchen.sample_scene(7).objects  # the same draw per seed
+    for text, fragment in (("extends: kitchenn\n", "Did you mean 'kitchen'?"),
+                           ("extends: scene.yaml\n", "a cycle"), ("extends: [kitchen]\n", "a domain name")):
+        with pytest.raises(ConfigError, match=fragment) as err:
+            load_domain(_scene_file(tmp_path, text))
+        assert "field 'extends'" in str(err.value)
+
+
+def test_the_initial_state_is_drawn_per_seed_reproducibly_within_its_range():
+    domain = load_domain("kitchen_open")
+    draws = [domain.sample_scene(seed).initial for seed in SEEDS]
+    assert draws == [domain.sample_scene(seed).initial for seed in SEEDS]
+    assert all(0.85 <= f <= 1.0 for d in draws for f in d.values()) and len({d["door1"] for d in draws}) == 4
+    assert load_domain("kitchen").sample_scene(0).initial_positions() == {}  # default: closed
+
+
+def test_the_world_starts_and_resets_in_the_scenes_initial_state_and_the_parts_stay_put():
+    for seed in SEEDS:
+        with World.from_domain("kitchen_open", seed=seed) as world:
+            expected = world.scene.initial_positions()
+            start = {n: world.object_joint_state(n)[0] for n in expected}
+            assert start == pytest.approx(expected, abs=1e-9)
+            world.step_physics(int(REST_S * world.config.physics_hz))
+            for name, (_, part) in world.scene.parts.items():
+                drift = abs(world.object_joint_state(name)[0] - start[name]) / abs(part.open - part.closed)
+                assert drift < MAX_DRIFT, (seed, name, drift)
+            world.set_object_joint("drawer1", 0.0)
+            world.reset()
+            assert world.object_joint_state("drawer1")[0] == pytest.approx(expected["drawer1"], abs=1e-9)
+            other = world.reset(seed=seed + 10)
+            assert world.object_joint_state("door1")[0] == pytest.approx(other.initial_positions()["door1"])
+
+
+def test_closing_the_open_kitchen_is_refused_without_close_skills(capsys):
+    assert_refused(capsys, "plan", "--domain", "kitchen_open", "--goal", "(closed door1)",
+                   fragments=("adds (closed door1)",))
+
+
+def test_a_goal_the_initial_state_satisfies_runs_zero_steps(capsys, tmp_path):
+    """With no skills at all: only a run that starts open can reach the goal."""
+    (tmp_path / "no_skills").mkdir()
+    code, out, err = run_cli(capsys, "run", "--domain", "kitchen_open", "--goal", "(and (open drawer1) (open door1))",
+                             "--out", str(tmp_path / "run"), "--skills", str(tmp_path / "no_skills"))
+    assert code == 0, err
+    assert "the goal already holds (0 steps)" in out and "goal reached" in out
+    report = json.loads((tmp_path / "run" / "report.json").read_text())
+    assert report["plan"] == [] and report["steps"] == [] and report["success"]
+
+
+def test_evaluate_starts_every_scene_in_its_initial_state(capsys, tmp_path):
+    code, out, err = run_cli(capsys, "evaluate", "--domain", "kitchen_open", "--goal", "(open drawer1)",
+                             "--scenes", "2", "--json", "--skills", str(tmp_path))  # no skills: must start open
+    assert code == 0, err
+    result = json.loads(out)
+    assert result["success_rate"] == 1.0 and result["scenes"] == 2
+
+
+def test_a_domain_of_the_users_own_starts_in_its_initial_state(capsys, tmp_path, monkeypatch):
+    """The kitchen itself told to start with the door open: plan now needs only the drawer."""
+    data = own_data_folder(tmp_path, monkeypatch)
+    with (data / "domains" / "kitchen" / "scene.yaml").open("a") as f:
+        f.write("initial: {door1: 0.9}\n")
+    code, out, err = run_cli(capsys, "plan", "--domain", "kitchen", "--goal", "(open drawer1)")
+    assert (code, out) == (0, "open_drawer drawer1\n"), err
+
+
+def test_training_episodes_start_in_the_scenes_initial_state_unless_the_task_presets_the_part(tmp_path, monkeypatch):
+    """The env resets the world from the domain's scene file: its ``initial`` applies to every episode
+    (the lever starts 0.3 of the way); a task's ``preset_open`` part is set open over it (the door)."""
+    from cip_tamp.learning.envs import PRESET_FRACTION, CipEnv
+
+    data = own_data_folder(tmp_path, monkeypatch)
+    for domain, initial in (("lever", "lever1: 0.3"), ("kitchen", "door1: 0.3")):
+        with (data / "domains" / domain / "scene.yaml").open("a") as f:
+            f.write(f"initial: {{{initial}}}\n")
+    for task_name, part, fraction in (("lever", "lever1", 0.3), ("open_drawer", "door1", PRESET_FRACTION)):
+        env = CipEnv(task_name, "e2e")
+        try:
+            env.reset(seed=1)
+            _, pt = env.world.scene.part(part)
+            assert pt.opening(env.world.object_joint_state(part)[0]) == pytest.approx(fraction)
+        finally:
+            env.close()
