@@ -19,7 +19,7 @@ def test_evaluate_of_an_unknown_domain_is_one_line_exit_2_as_a_process():
                          check=False, timeout=120)
     assert out.returncode == 2 and out.stdout == "" and "%|" not in out.stderr
     assert out.stderr == ("cip-tamp evaluate: error: unknown domain 'nosuch'; known: door, drawer, kitchen, "
-                          "lever, slide.\n")
+                          "kitchen_open, lever, slide.\n")
 
 
 @pytest.mark.parametrize("args, fragment", [

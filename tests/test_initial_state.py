@@ -76,6 +76,18 @@ def test_the_world_starts_and_resets_in_the_scenes_initial_state_and_the_parts_s
             assert world.object_joint_state("door1")[0] == pytest.approx(other.initial_positions()["door1"])
 
 
+@pytest.mark.parametrize(("initial", "overlap"), [("{drawer1: 0.9}", True), ("{drawer1: 0.9, door1: 0.6}", True),
+                                                  ("{drawer1: 0.9, door1: 0.8}", False)])
+def test_an_initial_state_whose_parts_intersect_is_refused(tmp_path, initial, overlap):
+    """A drawer open through the closed (or half-open) door: the physics would fling the parts apart."""
+    path = _scene_file(tmp_path, f"extends: kitchen\ninitial: {initial}\n")
+    if overlap:
+        with pytest.raises(ConfigError, match=r"field 'initial': in the scene of seed 0 .* overlap by \d+ mm"):
+            World.from_domain(load_domain(path), seed=0)
+    else:
+        World.from_domain(load_domain(path), seed=0).close()
+
+
 def test_closing_the_open_kitchen_is_refused_without_close_skills(capsys):
     assert_refused(capsys, "plan", "--domain", "kitchen_open", "--goal", "(closed door1)",
                    fragments=("adds (closed door1)",))

@@ -15,7 +15,7 @@ import pinocchio as pin
 import pybullet as p
 from typing_extensions import Self
 
-from cip_tamp.errors import CipTampError, UnknownNameError
+from cip_tamp.errors import CipTampError, ConfigError, UnknownNameError
 from cip_tamp.robot.spec import RobotSpec, load_robot_spec
 from cip_tamp.scene import Domain, Scene, load_domain
 from cip_tamp.schema import require
@@ -25,6 +25,7 @@ from cip_tamp.world.sim_robot import SimRobot
 from cip_tamp.world.tactile import TactileReading, TactileSensor
 
 W = TypeVar("W", bound="World")
+OVERLAP_TOLERANCE = 0.005  # m: deeper overlap of an object's own parts in an initial state is refused
 TorqueController = Callable[[np.ndarray, np.ndarray], np.ndarray]  # (q, dq) -> arm torques
 
 
@@ -102,7 +103,11 @@ class World:
         self.objects: dict[str, SimObject] = {}
         self.observers: list[Callable[[World], None]] = []  # called after every step_physics (e.g. a recorder)
         self.activity = Activity()
-        self.reset(scene=scene, seed=scene.seed)
+        try:
+            self.reset(scene=scene, seed=scene.seed)
+        except CipTampError:  # e.g. an impossible initial state: no client left behind
+            self.close()
+            raise
 
     @classmethod
     def from_domain(cls, domain: str | Domain, seed: int = 0, robot: str | RobotSpec = "panda",
@@ -126,12 +131,30 @@ class World:
             for obj in self.objects.values():
                 for d in obj.drives:
                     obj.set_joint(d.joint.name, 0.0)
-        for part, q in self.scene.initial_positions().items():
+        initial = self.scene.initial_positions()
+        for part, q in initial.items():
             self.set_object_joint(part, q)
+        if initial:
+            self._refuse_overlapping_parts()
         self.rng = np.random.default_rng(self.scene.seed if seed is None else seed)
         self.robot.reset()
         self.time = 0.0
         return self.scene
+
+    def _refuse_overlapping_parts(self) -> None:
+        """An initial state whose parts intersect (a drawer open through a closed door) is no state at all:
+        the solver would fling them apart at the first step. Measured in the kitchen: 2.6 mm (door 0.7,
+        drawer 0.9) settles within 0.013 of travel; 18 mm (door 0.65) and deeper jump to either stop."""
+        p.performCollisionDetection(physicsClientId=self.client)
+        for obj in self.objects.values():
+            for c in p.getContactPoints(bodyA=obj.body, bodyB=obj.body, physicsClientId=self.client):
+                if c[8] < -OVERLAP_TOLERANCE:
+                    a, b = (obj.index.link_names[i] for i in (c[3], c[4]))
+                    state = ", ".join(f"{k} {v:.2f}" for k, v in self.scene.initial.items())
+                    raise ConfigError(self.domain.source if self.domain else self.scene.domain, "initial",
+                                      f"in the scene of seed {self.scene.seed} ({state}) {a} and {b} overlap by "
+                                      f"{-c[8] * 1e3:.0f} mm; open the part in the way further or start the "
+                                      f"other nearer closed")
 
     def close(self) -> None:
         if self.client >= 0:
