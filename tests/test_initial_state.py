@@ -138,3 +138,12 @@ def test_training_episodes_start_in_the_scenes_initial_state_unless_the_task_pre
             assert pt.opening(env.world.object_joint_state(part)[0]) == pytest.approx(fraction)
         finally:
             env.close()
+
+
+def test_a_door_started_inside_its_catch_angle_is_pulled_shut(tmp_path):
+    """What docs/scenes.md warns of: the catch acts within 3 deg of closed, so 0.02 (2.1 deg) does not stay."""
+    with World.from_domain(load_domain(_scene_file(tmp_path, "extends: kitchen\ninitial: {door1: 0.02}\n"))) as world:
+        _, door = world.scene.part("door1")
+        assert door.opening(world.object_joint_state("door1")[0]) == pytest.approx(0.02)
+        world.step_physics(int(REST_S * world.config.physics_hz))
+        assert door.opening(world.object_joint_state("door1")[0]) == pytest.approx(0.0, abs=1e-3)

@@ -15,8 +15,8 @@ Registered as ``cip_tamp/<task>-<ablation>-v1`` when :mod:`cip_tamp.learning` is
 v1: actions are read in the hand's axes by default (v0 read them in the robot base's axes and is no
 longer registered). ``render_mode="rgb_array"``: :meth:`CipEnv.render` is a 320x240 overview camera image.
 
-Reset (``options`` may pin ``scene_seed``): a scene drawn from the domain, parts named in
-``Task.preset_open`` set open, then the start: at home with the hand open (``e2e``), or at a grasp on the
+Reset (``options`` may pin ``scene_seed``): a scene drawn from the domain, in the scene file's ``initial``
+state (``docs/scenes.md``), parts named in ``Task.preset_open`` set open over it, then the start: at home with the hand open (``e2e``), or at a grasp on the
 handle chosen uniformly or by the initiation set (UCB while ``learn_initiation``, else the grasp with
 the best smoothed success rate so far, see
 :meth:`~cip_tamp.cip.initiation.GraspInitiationSet.ranked_by_success`), with naive or ranked IK, reached by ``start_mode`` (see :mod:`cip_tamp.learning.head`) and closed. With
