@@ -149,7 +149,7 @@ def test_a_goal_prints_back_as_the_pddl_it_was_read_from(text):
 
 
 def test_unknown_predicate_and_object_list_the_known_ones(kitchen_domain, library):
-    with pytest.raises(UnknownNameError, match=r"unknown predicate 'opened'; known: blocks, closed, open\. "
+    with pytest.raises(UnknownNameError, match=r"unknown predicate 'opened'; known: ajar, blocks, closed, obstructs, open\. "
                                                r"Did you mean 'open'"):
         plan_task(kitchen_domain, library, world(), parse_goal("(opened drawer1)"))
     with pytest.raises(UnknownNameError, match=r"unknown object in goal 'drawer2'; known: door1, drawer1"):
@@ -226,7 +226,7 @@ def test_a_wrong_domain_folder_is_named(tmp_path, pddl, tests, message):
 
 @pytest.mark.parametrize(("line", "cut", "where", "quoted"), [
     (8, "articulated)", "line 8, column 5", "(open ?o - articulated"),
-    (10, "articulated))", "line 7, column 3", "(:predicates"),  # the ')' left closes (blocks ...) only
+    (12, "door))", "line 7, column 3", "(:predicates"),  # the ')' left closes (obstructs ...) only
     (6, "articulated)", "line 6, column 3", "(:types door drawer - articulated"),
 ])
 def test_an_unclosed_form_in_a_domain_file_is_named_by_its_own_line(tmp_path, line, cut, where, quoted):

@@ -38,7 +38,7 @@ def test_plan_from_the_example_problem_file(capsys, skills):
 
 @pytest.mark.parametrize(("goal", "message"), [
     ("(open drawer1", "malformed PDDL at column 1"),
-    ("(opne drawer1)", "unknown predicate 'opne'; known: blocks, closed, open. Did you mean 'open'?"),
+    ("(opne drawer1)", "unknown predicate 'opne'; known: ajar, blocks, closed, obstructs, open. Did you mean 'open'?"),
     ("(open drawer9)", "unknown object in goal 'drawer9'; known: door1, drawer1."),
     ("(and (open door1) (closed door1))", "every goal fact is reachable on its own, but the planner proved"),
 ])

@@ -24,15 +24,27 @@ from cip_tamp.sexpr import PddlSyntaxError, SExpr, SList, Sym, read_sexpr
 
 
 @dataclass(frozen=True)
+class SweepTest:
+    """A relation of two parts read off the state: the ``moving`` argument (a parameter name of the
+    predicate, without ``?``), closed from its open end, is stopped by the other argument where that one
+    is now (:mod:`cip_tamp.scene.sweep`) before it reaches the band ``short_of`` (a joint predicate)."""
+
+    moving: str
+    short_of: str
+
+
+@dataclass(frozen=True)
 class PredicateTest:
-    """How a predicate is grounded: a ``joint`` test on its one object, or ``static`` (a relation the
-    scene lists, e.g. ``(blocks door1 drawer1)``)."""
+    """How a predicate is grounded: a ``joint`` test on its one object, ``static`` (a relation the scene
+    lists, e.g. ``(blocks door1 drawer1)``) or a ``sweep`` of two parts (e.g. ``(obstructs drawer1 door1)``)."""
 
     joint: JointFraction | None = None
     static: bool = False
+    sweep: SweepTest | None = None
 
     def __post_init__(self) -> None:
-        require((self.joint is not None) != self.static, "joint", "give exactly one of 'joint: {...}' or 'static: true'")
+        given = [self.joint is not None, self.static, self.sweep is not None]
+        require(sum(given) == 1, "joint", "give exactly one of 'joint: {...}', 'static: true' or 'sweep: {...}'")
 
 
 @dataclass(frozen=True)
@@ -62,6 +74,13 @@ class PlanningDomain:
     @property
     def static_predicates(self) -> set[str]:
         return {p for p, t in self.tests.items() if t.static}
+
+    def sweep_roles(self, pred: str) -> tuple[int, int]:
+        """Argument positions of a sweep predicate's (moving, obstacle) parts."""
+        sweep = self.tests[pred].sweep
+        assert sweep is not None, pred
+        moving = [var for var, _ in self.predicates[pred]].index(sweep.moving)
+        return moving, 1 - moving
 
 
 class PlanningDomainError(CipTampError):
@@ -121,6 +140,19 @@ def _check_types(source: str, types: dict[str, str], predicates: dict[str, tuple
                 raise UnknownNameError("type", f"{type_name} (predicate {pred} ?{var})", sorted(known))
 
 
+def _check_sweep(source: str, pred: str, params: tuple[tuple[str, str], ...], sweep: SweepTest,
+                 tests: dict[str, PredicateTest]) -> None:
+    names = [var for var, _ in params]
+    if len(params) != 2:
+        raise ConfigError(source, f"{pred}.sweep", "a sweep relates two parts; the predicate needs two arguments")
+    if sweep.moving not in names:
+        raise ConfigError(source, f"{pred}.sweep.moving", f"'{sweep.moving}' is not a parameter of {pred} ({names})")
+    band = tests.get(sweep.short_of)
+    if band is None or band.joint is None:
+        joints = sorted(p for p, t in tests.items() if t.joint is not None)
+        raise ConfigError(source, f"{pred}.sweep.short_of", f"'{sweep.short_of}' is not a joint predicate ({joints})")
+
+
 def available_planning_domains() -> list[str]:
     return sorted(p.parent.name for p in data_dir("domains").glob("*/domain.pddl"))
 
@@ -152,4 +184,6 @@ def load_planning_domain(name_or_folder: str | Path) -> PlanningDomain:
             raise ConfigError(str(tests_path), pred, "missing; declare how this predicate is grounded")
         if tests[pred].joint is not None and len(params) != 1:
             raise ConfigError(str(tests_path), pred, "a joint test needs a one-argument predicate")
+        if (sweep := tests[pred].sweep) is not None:
+            _check_sweep(str(tests_path), pred, params, sweep, tests)
     return PlanningDomain(name, types, predicates, tests, str(folder))

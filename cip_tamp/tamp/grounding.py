@@ -1,7 +1,8 @@
 """The initial state, computed from the world by each predicate's declared test -- never typed in.
 
 Why a small read-only :class:`WorldView`: grounding needs only object names and types, each object's
-joint position and range, and the scene's static relations. The PyBullet world, the planning scene or
+joint position and range, the scene's static relations and where one part's closing stops against
+another (state-dependent relations such as an open drawer holding the door open). The PyBullet world, the planning scene or
 a plain :class:`WorldSnapshot` (tests, benchmarks, a real robot's state estimate) can all provide that,
 and the executor re-grounds after each step with the same code.
 """
@@ -10,6 +11,7 @@ from __future__ import annotations
 
 from collections.abc import Iterable, Mapping
 from dataclasses import dataclass, field
+from itertools import permutations
 from typing import Protocol
 
 from cip_tamp.errors import CipTampError, UnknownNameError
@@ -39,6 +41,11 @@ class WorldView(Protocol):
         """Static facts the scene declares, e.g. ``("blocks", "door1", "drawer1")``."""
         ...
 
+    def closing_stop(self, moving: str, obstacle: str) -> float:
+        """The fraction of ``moving``'s travel at which closing it from its open end stops against
+        ``obstacle`` where that is now (0: nothing stops it)."""
+        ...
+
 
 @dataclass(frozen=True)
 class ArticulatedObject:
@@ -56,6 +63,7 @@ class WorldSnapshot:
 
     objects: dict[str, ArticulatedObject]
     static: tuple[Fact, ...] = field(default=())
+    stops: Mapping[tuple[str, str], float] = field(default_factory=dict)  # (moving, obstacle) → fraction
 
     def object_types(self) -> Mapping[str, str]:
         return {name: o.type for name, o in self.objects.items()}
@@ -74,6 +82,11 @@ class WorldSnapshot:
 
     def relations(self) -> Iterable[Fact]:
         return self.static
+
+    def closing_stop(self, moving: str, obstacle: str) -> float:
+        for name in (moving, obstacle):
+            self._get(name)
+        return self.stops.get((moving, obstacle), 0.0)
 
 
 class GroundingError(CipTampError):
@@ -94,7 +107,8 @@ class GroundedState:
 
 
 def ground(domain: PlanningDomain, world: WorldView) -> GroundedState:
-    """Evaluate every predicate's test on ``world``: joint tests per object, static facts as listed."""
+    """Evaluate every predicate's test on ``world``: joint tests per object, sweeps per pair of objects,
+    static facts as listed."""
     objects = dict(world.object_types())
     for name, type_name in objects.items():
         if type_name not in domain.types:
@@ -122,7 +136,25 @@ def ground(domain: PlanningDomain, world: WorldView) -> GroundedState:
             if not domain.is_a(objects[arg], param_type):
                 raise GroundingError(f"{_show(fact)}: '{arg}' is a {objects[arg]}, not a {param_type}")
         facts.add(tuple(fact))
+    facts.update(_sweep_facts(domain, world, objects))
     return GroundedState(objects, frozenset(facts), domain.types)
+
+
+def _sweep_facts(domain: PlanningDomain, world: WorldView, objects: Mapping[str, str]) -> set[Fact]:
+    """``(pred a b)`` for every typed pair whose moving part is stopped before its ``short_of`` band holds."""
+    facts: set[Fact] = set()
+    for pred, test in domain.tests.items():
+        if test.sweep is None:
+            continue
+        band = domain.tests[test.sweep.short_of].joint
+        assert band is not None  # checked when the domain was loaded
+        moving_at, obstacle_at = domain.sweep_roles(pred)
+        params = domain.predicates[pred]
+        for args in permutations(objects, 2):
+            typed = all(domain.is_a(objects[a], t) for a, (_, t) in zip(args, params))
+            if typed and not band(world.closing_stop(args[moving_at], args[obstacle_at])):
+                facts.add((pred, *args))
+    return facts
 
 
 def _show(fact: Fact) -> str:

@@ -4,7 +4,8 @@ Why here: the scene (``cip_tamp.scene``) describes cabinets, slides and levers; 
 typed objects and static relations. This adapter is the one place that maps the two -- a cabinet's door
 part is a ``door``, its drawer a ``drawer``, and a cabinet with both declares ``(blocks door drawer)``
 (its closed door physically stops the drawer). Joint positions come from ``positions`` (what a world
-measures) or default to each part's closed end (the state a freshly reset world starts in).
+measures) or default to each part's closed end (the state a freshly reset world starts in); where one
+part's closing stops against another is computed from the scene's geometry (:mod:`cip_tamp.scene.sweep`).
 """
 
 from __future__ import annotations
@@ -14,7 +15,8 @@ from typing import TYPE_CHECKING
 
 from cip_tamp.errors import UnknownNameError
 from cip_tamp.scene.articulation import Part
-from cip_tamp.scene.domain import Domain, Scene
+from cip_tamp.scene.domain import Domain, Scene, SceneObject
+from cip_tamp.scene.sweep import closing_stop
 from cip_tamp.tamp.grounding import Fact
 
 if TYPE_CHECKING:
@@ -41,6 +43,7 @@ class SceneView:
 
     def __init__(self, domain: Domain, scene: Scene, positions: Mapping[str, float] | None = None) -> None:
         self._types, self._relations = _kinds(domain)
+        self._placed: dict[str, tuple[SceneObject, Part]] = scene.parts
         self._parts: dict[str, Part] = {name: part for name, (_, part) in scene.parts.items()}
         self._positions = dict(positions or {})
         unknown = sorted(set(self._positions) - set(self._parts))
@@ -71,3 +74,7 @@ class SceneView:
 
     def relations(self) -> Iterable[Fact]:
         return tuple(self._relations)
+
+    def closing_stop(self, moving: str, obstacle: str) -> float:
+        positions = {self._part(name).joint: self.joint_position(name) for name in self._parts}
+        return closing_stop(self._placed[moving], self._placed[obstacle], positions)

@@ -7,5 +7,7 @@
   (:predicates
     (open ?o - articulated)              ; joint near the open end of its travel
     (closed ?o - articulated)            ; joint near the closed end
-    (blocks ?d - door ?o - articulated)) ; static: closed ?d keeps ?o from moving
+    (ajar ?o - articulated)              ; joint between 0.2 and 0.6 of its travel
+    (blocks ?d - door ?o - articulated)  ; static: closed ?d keeps ?o from moving
+    (obstructs ?o - drawer ?d - door))   ; from the state: ?o sticks out so far that ?d cannot close
 )

@@ -12,3 +12,10 @@
 open: {joint: {at_least: 0.8}}
 closed: {joint: {at_most: 0.05}}
 blocks: {static: true}
+# A band: neither open nor closed, e.g. a door left part-way open.
+ajar: {joint: {at_least: 0.2, at_most: 0.6}}
+# A relation read off the state (docs/predicates.md): the door, closed from open, is stopped by the drawer
+# where it is now before it reaches 'closed' -- computed from the scene's shapes, so it holds for cabinets
+# of any size. Kitchen: the drawer fully out (0.25 m) holds the door at ~76 deg; it obstructs once it is
+# out ~2.2 cm (the door stopped beyond 0.05 of its travel, 5 deg).
+obstructs: {sweep: {moving: d, short_of: closed}}
