@@ -70,13 +70,14 @@ def test_a_bad_sweep_names_the_file_and_the_field(tmp_path, field, value, proble
         load_planning_domain(folder)
 
 
-def push_door_closed(world: World, force: float, seconds: float) -> None:
-    """A steady push on the door handle along the way it closes (recomputed as the door turns)."""
-    obj, door = world.scene.part("door1")
+def push(world: World, name: str, force: float, seconds: float, opening: bool) -> None:
+    """A steady push on a part's handle along the way it opens or closes (recomputed as the part moves)."""
+    obj, part = world.scene.part(name)
+    step = 1e-3 * np.sign(part.open - part.closed) * (1.0 if opening else -1.0)
     for _ in range(int(seconds / world.dt)):
-        angle = world.object_joint_state("door1")[0]
-        here, nearer = (obj.link_poses({door.joint: a})[door.handle_link].translation for a in (angle, angle - 1e-3))
-        world.apply_force(obj.name, door.handle_link, force * (nearer - here) / np.linalg.norm(nearer - here), here)
+        q = world.object_joint_state(name)[0]
+        here, ahead = (obj.link_poses({part.joint: a})[part.handle_link].translation for a in (q, q + step))
+        world.apply_force(obj.name, part.handle_link, force * (ahead - here) / np.linalg.norm(ahead - here), here)
         world.step_physics(1)
 
 
@@ -97,9 +98,9 @@ def test_pushed_door_stops_where_obstructs_says_and_closes_without_the_drawer(ki
         world.set_object_joint("drawer1", 0.25)
         world.set_object_joint("door1", DOOR_OPEN)
         view = SceneView.from_world(world)
-        predicted = view.closing_stop("door1", "drawer1") * math.radians(105.0)
+        predicted = view.sweep_stop("door1", "drawer1", opening=False) * math.radians(105.0)
         assert ("obstructs", "drawer1", "door1") in ground(domain, view).facts
-        push_door_closed(world, 3.0, 2.0)
+        push(world, "door1", 3.0, 2.0, opening=False)
         assert world.object_joint_state("door1")[0] == pytest.approx(predicted, abs=math.radians(1.0))
         assert math.degrees(predicted) > 60.0  # the drawer really holds the door open
         state = ground(domain, SceneView.from_world(world))
@@ -108,7 +109,7 @@ def test_pushed_door_stops_where_obstructs_says_and_closes_without_the_drawer(ki
         world.reset()
         world.set_object_joint("door1", DOOR_OPEN)
         assert ("obstructs", "drawer1", "door1") not in ground(domain, SceneView.from_world(world)).facts
-        push_door_closed(world, 3.0, 2.0)
+        push(world, "door1", 3.0, 2.0, opening=False)
         assert ground(domain, SceneView.from_world(world)).holds("closed", "door1")
 
 
@@ -146,3 +147,49 @@ def test_closing_the_door_past_an_open_drawer_plans_closing_the_drawer_first(kit
     drawer_in = SceneView(scene_domain, scene, {"door1": DOOR_OPEN, "drawer1": 0.0})
     assert [str(s) for s in plan_task(domain, CLOSE_SKILLS, drawer_in, goal, profile).steps] == [
         "close_door_scripted door1"]
+
+
+@pytest.fixture(scope="module")
+def holds_shut(tmp_path_factory):
+    """The kitchen plus the reverse relation, read off the state: the door, where it is now, keeps the
+    drawer from reaching 'open'."""
+    folder = tmp_path_factory.mktemp("domain") / "kitchen"
+    shutil.copytree(Path(load_domain("kitchen").source).parent, folder)
+    pddl = folder / "domain.pddl"
+    pddl.write_text(pddl.read_text().replace("- door))", "- door)\n    (holds_shut ?d - door ?o - drawer))"))
+    with (folder / "predicates.yaml").open("a") as f:
+        f.write("holds_shut: {sweep: {moving: o, short_of: open}}\n")
+    return load_planning_domain(folder)
+
+
+def test_a_sweep_towards_open_is_the_door_holding_the_drawer_in(holds_shut):
+    scene_domain = load_domain("kitchen")
+    scene = scene_domain.sample_scene(0)
+    state = {deg: ground(holds_shut, SceneView(scene_domain, scene, {"door1": math.radians(deg)}))
+             for deg in (0.0, 45.0, 90.0)}
+    assert state[0.0].holds("holds_shut", "door1", "drawer1") and state[45.0].holds("holds_shut", "door1", "drawer1")
+    assert not state[90.0].holds("holds_shut", "door1", "drawer1")
+
+
+@pytest.mark.parametrize("scale", [1.0, 1.15])
+def test_a_pulled_drawer_stops_at_the_closed_door_where_the_sweep_says(scale):
+    with World.from_domain(resized(scale), seed=0) as world:
+        predicted = SceneView.from_world(world).sweep_stop("drawer1", "door1", opening=True) * 0.25
+        push(world, "drawer1", 20.0, 1.0, opening=True)
+        assert world.object_joint_state("drawer1")[0] == pytest.approx(predicted, abs=0.002)
+        assert predicted < 0.01  # the 7 mm gap behind the closed door
+
+        world.reset()
+        world.set_object_joint("door1", DOOR_OPEN)
+        assert SceneView.from_world(world).sweep_stop("drawer1", "door1", opening=True) == 1.0
+        push(world, "drawer1", 20.0, 1.0, opening=True)
+        assert world.object_joint_state("drawer1")[0] > 0.8 * 0.25
+
+
+def test_a_sweep_short_of_a_middle_band_is_refused(tmp_path):
+    folder = tmp_path / "kitchen"
+    shutil.copytree(Path(load_domain("kitchen").source).parent, folder)
+    path = folder / "predicates.yaml"
+    path.write_text(path.read_text().replace("short_of: closed", "short_of: ajar"))
+    with pytest.raises(ConfigError, match="obstructs.sweep.short_of.*'ajar'.*must hold at exactly one end"):
+        load_planning_domain(folder)

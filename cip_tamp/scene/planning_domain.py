@@ -3,7 +3,8 @@ predicate is grounded from the world, from ``domains/<name>/predicates.yaml``.
 
 Why two files: ``domain.pddl`` is plain PDDL any planner user can read (it has no actions -- those are
 compiled from the registered skills), and the grounding tests are data next to it, so a new domain
-needs no code. Every predicate must declare a test; a joint test applies to one-argument predicates.
+needs no code. Every predicate must declare a test: a joint band (one-argument predicates), a static
+relation the scene lists, or a sweep -- a two-part relation read off the state (docs/predicates.md).
 
 Why in ``scene``: training (a skill's β is the domain's ``open`` test) and planning both read the domain,
 so it sits below both; it needs only the joint test (:mod:`cip_tamp.scene.conditions`), PDDL parsing and
@@ -26,8 +27,9 @@ from cip_tamp.sexpr import PddlSyntaxError, SExpr, SList, Sym, read_sexpr
 @dataclass(frozen=True)
 class SweepTest:
     """A relation of two parts read off the state: the ``moving`` argument (a parameter name of the
-    predicate, without ``?``), closed from its open end, is stopped by the other argument where that one
-    is now (:mod:`cip_tamp.scene.sweep`) before it reaches the band ``short_of`` (a joint predicate)."""
+    predicate, without ``?``), moved from the far end of its travel towards the band ``short_of`` (a joint
+    predicate holding at one end: ``closed`` or ``open``), is stopped by the other argument where that one
+    is now, before the band holds (:mod:`cip_tamp.scene.sweep`)."""
 
     moving: str
     short_of: str
@@ -75,12 +77,13 @@ class PlanningDomain:
     def static_predicates(self) -> set[str]:
         return {p for p, t in self.tests.items() if t.static}
 
-    def sweep_roles(self, pred: str) -> tuple[int, int]:
-        """Argument positions of a sweep predicate's (moving, obstacle) parts."""
+    def sweep(self, pred: str) -> tuple[int, JointFraction, bool]:
+        """A sweep predicate's moving argument (its position), the band it is stopped short of, and
+        whether the part moves towards open (the band holds at the open end) or towards closed."""
         sweep = self.tests[pred].sweep
-        assert sweep is not None, pred
-        moving = [var for var, _ in self.predicates[pred]].index(sweep.moving)
-        return moving, 1 - moving
+        band = self.tests[sweep.short_of].joint if sweep else None
+        assert sweep is not None and band is not None, pred  # checked when the domain was loaded
+        return [var for var, _ in self.predicates[pred]].index(sweep.moving), band, band(1.0)
 
 
 class PlanningDomainError(CipTampError):
@@ -151,6 +154,9 @@ def _check_sweep(source: str, pred: str, params: tuple[tuple[str, str], ...], sw
     if band is None or band.joint is None:
         joints = sorted(p for p, t in tests.items() if t.joint is not None)
         raise ConfigError(source, f"{pred}.sweep.short_of", f"'{sweep.short_of}' is not a joint predicate ({joints})")
+    if band.joint(0.0) == band.joint(1.0):
+        raise ConfigError(source, f"{pred}.sweep.short_of", f"'{sweep.short_of}' ({band.joint}) must hold at "
+                                                              "exactly one end of travel, like closed or open")
 
 
 def available_planning_domains() -> list[str]:

@@ -3,15 +3,15 @@
 Why geometry and not a measured threshold: "the open drawer stops the door from closing" depends on how
 far the drawer sticks out, where the hinge is and how wide the door is -- a number measured for one
 cabinet is wrong for the next size. The shapes the world loads (:mod:`cip_tamp.scene.articulation`)
-already say all of it, so the moving part is swept from its open end towards closed and the first pose
-in which its links meet the other part's surface points is where it stops (tests/test_predicates.py
+already say all of it, so the moving part is swept from one end of its travel towards the other and the
+first pose in which its links meet the other part's surface points is where it stops (tests/test_predicates.py
 checks this against PyBullet).
 """
 
 from __future__ import annotations
 
 from collections.abc import Mapping
-from itertools import product
+from functools import lru_cache
 
 import numpy as np
 import pinocchio as pin
@@ -21,18 +21,23 @@ from cip_tamp.scene.domain import SceneObject
 
 COARSE_STEPS = 50  # the sweep is scanned at 2 % of travel, then the first contact is bisected
 REFINE_STEPS = 12  # to 2 % / 2**12 of travel (0.005 deg of a 105 deg door)
-_GRID = np.linspace(-0.5, 0.5, 5)
+SPACING = 0.01  # m between surface points: finer than the thinnest panel, so no edge slips through one
 
 
+def _grid(length: float) -> np.ndarray:
+    return np.linspace(-0.5, 0.5, max(2, int(np.ceil(length / SPACING)) + 1))
+
+
+@lru_cache(maxsize=256)
 def _shape_points(geometry: Box | Cylinder) -> np.ndarray:
-    """Points on the surface of one shape, in its frame: a 5 x 5 grid on every face (the ends of a cylinder
-    by a ring of 12 at each of 5 heights) -- corners and edges are where parts meet first."""
+    """Points on the surface of one shape, in its frame, at most ``SPACING`` apart (a cylinder: rings)."""
     if isinstance(geometry, Box):
-        grid = np.array([p for p in product(_GRID, repeat=3) if np.max(np.abs(p)) == 0.5])
-        return grid * np.asarray(geometry.size)
-    angles = np.linspace(0.0, 2 * np.pi, 12, endpoint=False)
-    return np.array([(geometry.radius * np.cos(a), geometry.radius * np.sin(a), z * geometry.length)
-                     for a in angles for z in _GRID])
+        size = np.asarray(geometry.size)
+        grid = np.stack(np.meshgrid(*(_grid(n) for n in size), indexing="ij"), -1).reshape(-1, 3)
+        return grid[np.any(np.abs(grid) == 0.5, axis=1)] * size
+    ring = max(12, int(np.ceil(2 * np.pi * geometry.radius / SPACING)))
+    angle, z = np.meshgrid(np.linspace(0.0, 2 * np.pi, ring, endpoint=False), _grid(geometry.length) * geometry.length)
+    return np.stack([geometry.radius * np.cos(angle), geometry.radius * np.sin(angle), z], -1).reshape(-1, 3)
 
 
 def _surface_points(links: list[Link], poses: Mapping[str, pin.SE3]) -> np.ndarray:
@@ -52,7 +57,7 @@ def _inside(geometry: Box | Cylinder, p_S: np.ndarray) -> bool:
     return bool(np.any(radial & (np.abs(p_S[:, 2]) < geometry.length / 2)))
 
 
-def _touches(links: list[Link], poses: Mapping[str, pin.SE3], points_W: np.ndarray) -> bool:
+def _inside_any(links: list[Link], poses: Mapping[str, pin.SE3], points_W: np.ndarray) -> bool:
     for link in links:
         for s in link.shapes:
             X_SW = (poses[link.name] * s.X_LS).inverse()
@@ -61,33 +66,60 @@ def _touches(links: list[Link], poses: Mapping[str, pin.SE3], points_W: np.ndarr
     return False
 
 
-def closing_stop(moving: tuple[SceneObject, Part], obstacle: tuple[SceneObject, Part],
-                 positions: Mapping[str, float]) -> float:
-    """The fraction of ``moving``'s travel (0 = closed) at which closing it from its open end stops against
-    ``obstacle``, every other joint at ``positions`` (joint name → position, missing = 0); 0 if nothing
-    stops it. A part whose open end already meets the obstacle stops there (1)."""
-    (m_obj, m_part), (o_obj, o_part) = moving, obstacle
-    q = {name: positions.get(name, 0.0) for name in (j.name for j in m_obj.articulation.movable_joints)}
-    q_o = {name: positions.get(name, 0.0) for name in (j.name for j in o_obj.articulation.movable_joints)}
-    points = _surface_points([o_obj.articulation.link(n) for n in o_obj.articulation.subtree(o_part.link)],
-                             o_obj.link_poses(q_o))
-    links = [m_obj.articulation.link(n) for n in m_obj.articulation.subtree(m_part.link)]
+def _within_reach(moving: tuple[SceneObject, Part], q: Mapping[str, float], points_L: Mapping[str, np.ndarray],
+                  obstacle_W: np.ndarray) -> bool:
+    """Can any pose of the moving part come near the obstacle? Its points keep their distance from the joint
+    origin while it turns (plus the travel, if it slides): a cheap test that skips parts of other objects."""
+    obj, part = moving
+    joint = obj.articulation.joint(part.joint)
+    poses = obj.link_poses(q)
+    X_WJ = poses[joint.parent] * joint.X_PJ
+    X_JW = X_WJ.inverse()
+    reach = max(float(np.max(np.linalg.norm(pts @ (X_JW * poses[n]).rotation.T + (X_JW * poses[n]).translation,
+                                            axis=1), initial=0.0)) for n, pts in points_L.items())
+    reach += abs(part.open - part.closed) if joint.type == "prismatic" else 0.0
+    return bool(np.any(np.linalg.norm(obstacle_W - X_WJ.translation, axis=1) <= reach + SPACING))
+
+
+def _links(placed: tuple[SceneObject, Part]) -> list[Link]:
+    """The part's moving link and everything it carries (its handle)."""
+    obj, part = placed
+    return [obj.articulation.link(n) for n in obj.articulation.subtree(part.link)]
+
+
+def sweep_stop(moving: tuple[SceneObject, Part], obstacle: tuple[SceneObject, Part],
+               positions: Mapping[str, float], opening: bool) -> float:
+    """The fraction of ``moving``'s travel (0 = closed, 1 = open) at which moving it from one end towards
+    the other -- from closed if ``opening``, else from open -- stops against ``obstacle``, every other joint
+    at ``positions`` (joint name → position, missing = 0): the far end if nothing stops it, the start if
+    it cannot move at all."""
+    (m_obj, m_part), (o_obj, _) = moving, obstacle
+    q_m = {j.name: positions.get(j.name, 0.0) for j in m_obj.articulation.movable_joints}
+    q_o = {j.name: positions.get(j.name, 0.0) for j in o_obj.articulation.movable_joints}
+    o_links, o_poses = _links(obstacle), o_obj.link_poses(q_o)
+    o_points, m_links = _surface_points(o_links, o_poses), _links(moving)
+    m_points_L = {link.name: _surface_points([link], {link.name: pin.SE3.Identity()}) for link in m_links}
+    start, end = (0.0, 1.0) if opening else (1.0, 0.0)
+    if not _within_reach(moving, q_m, m_points_L, o_points):
+        return end
 
     def hits(fraction: float) -> bool:
-        at = dict(q, **{m_part.joint: m_part.closed + fraction * (m_part.open - m_part.closed)})
-        return _touches(links, m_obj.link_poses(at), points)
+        """Either part's surface points inside the other's shapes, ``moving`` at ``fraction``."""
+        m_poses = m_obj.link_poses(dict(q_m, **{m_part.joint: m_part.closed + fraction * (m_part.open - m_part.closed)}))
+        m_points = np.concatenate([pts @ m_poses[n].rotation.T + m_poses[n].translation for n, pts in m_points_L.items()])
+        return _inside_any(m_links, m_poses, o_points) or _inside_any(o_links, o_poses, m_points)
 
-    free = 1.0
-    for k in range(COARSE_STEPS, -1, -1):
-        if hits(k / COARSE_STEPS):
+    if hits(start):
+        return start
+    free = start
+    for k in range(1, COARSE_STEPS + 1):
+        ahead = start + (end - start) * k / COARSE_STEPS
+        if hits(ahead):
             break
-        free = k / COARSE_STEPS
+        free = ahead
     else:
-        return 0.0
-    if free == 1.0 and hits(1.0):
-        return 1.0
-    contact = free - 1.0 / COARSE_STEPS
+        return end
     for _ in range(REFINE_STEPS):
-        mid = (free + contact) / 2
-        free, contact = (free, mid) if hits(mid) else (mid, contact)
+        mid = (free + ahead) / 2
+        free, ahead = (free, mid) if hits(mid) else (mid, ahead)
     return free

@@ -1,8 +1,8 @@
 """The initial state, computed from the world by each predicate's declared test -- never typed in.
 
 Why a small read-only :class:`WorldView`: grounding needs only object names and types, each object's
-joint position and range, the scene's static relations and where one part's closing stops against
-another (state-dependent relations such as an open drawer holding the door open). The PyBullet world, the planning scene or
+joint position and range, the scene's static relations and where one part moving stops against another
+(state-dependent relations such as an open drawer holding the door open). The PyBullet world, the planning scene or
 a plain :class:`WorldSnapshot` (tests, benchmarks, a real robot's state estimate) can all provide that,
 and the executor re-grounds after each step with the same code.
 """
@@ -41,9 +41,9 @@ class WorldView(Protocol):
         """Static facts the scene declares, e.g. ``("blocks", "door1", "drawer1")``."""
         ...
 
-    def closing_stop(self, moving: str, obstacle: str) -> float:
-        """The fraction of ``moving``'s travel at which closing it from its open end stops against
-        ``obstacle`` where that is now (0: nothing stops it)."""
+    def sweep_stop(self, moving: str, obstacle: str, opening: bool) -> float:
+        """The fraction of ``moving``'s travel at which moving it from one end (closed if ``opening``, else
+        open) towards the other stops against ``obstacle`` where that is now (the far end: nothing stops it)."""
         ...
 
 
@@ -63,7 +63,7 @@ class WorldSnapshot:
 
     objects: dict[str, ArticulatedObject]
     static: tuple[Fact, ...] = field(default=())
-    stops: Mapping[tuple[str, str], float] = field(default_factory=dict)  # (moving, obstacle) → fraction
+    stops: Mapping[tuple[str, str, bool], float] = field(default_factory=dict)  # (moving, obstacle, opening)
 
     def object_types(self) -> Mapping[str, str]:
         return {name: o.type for name, o in self.objects.items()}
@@ -83,10 +83,10 @@ class WorldSnapshot:
     def relations(self) -> Iterable[Fact]:
         return self.static
 
-    def closing_stop(self, moving: str, obstacle: str) -> float:
+    def sweep_stop(self, moving: str, obstacle: str, opening: bool) -> float:
         for name in (moving, obstacle):
             self._get(name)
-        return self.stops.get((moving, obstacle), 0.0)
+        return self.stops.get((moving, obstacle, opening), 1.0 if opening else 0.0)
 
 
 class GroundingError(CipTampError):
@@ -146,13 +146,11 @@ def _sweep_facts(domain: PlanningDomain, world: WorldView, objects: Mapping[str,
     for pred, test in domain.tests.items():
         if test.sweep is None:
             continue
-        band = domain.tests[test.sweep.short_of].joint
-        assert band is not None  # checked when the domain was loaded
-        moving_at, obstacle_at = domain.sweep_roles(pred)
+        moving_at, band, opening = domain.sweep(pred)
         params = domain.predicates[pred]
         for args in permutations(objects, 2):
             typed = all(domain.is_a(objects[a], t) for a, (_, t) in zip(args, params))
-            if typed and not band(world.closing_stop(args[moving_at], args[obstacle_at])):
+            if typed and not band(world.sweep_stop(args[moving_at], args[1 - moving_at], opening)):
                 facts.add((pred, *args))
     return facts
 

@@ -5,7 +5,7 @@ typed objects and static relations. This adapter is the one place that maps the 
 part is a ``door``, its drawer a ``drawer``, and a cabinet with both declares ``(blocks door drawer)``
 (its closed door physically stops the drawer). Joint positions come from ``positions`` (what a world
 measures) or default to each part's closed end (the state a freshly reset world starts in); where one
-part's closing stops against another is computed from the scene's geometry (:mod:`cip_tamp.scene.sweep`).
+part's motion stops against another is computed from the scene's geometry (:mod:`cip_tamp.scene.sweep`).
 """
 
 from __future__ import annotations
@@ -16,7 +16,7 @@ from typing import TYPE_CHECKING
 from cip_tamp.errors import UnknownNameError
 from cip_tamp.scene.articulation import Part
 from cip_tamp.scene.domain import Domain, Scene, SceneObject
-from cip_tamp.scene.sweep import closing_stop
+from cip_tamp.scene.sweep import sweep_stop
 from cip_tamp.tamp.grounding import Fact
 
 if TYPE_CHECKING:
@@ -75,6 +75,6 @@ class SceneView:
     def relations(self) -> Iterable[Fact]:
         return tuple(self._relations)
 
-    def closing_stop(self, moving: str, obstacle: str) -> float:
+    def sweep_stop(self, moving: str, obstacle: str, opening: bool) -> float:
         positions = {self._part(name).joint: self.joint_position(name) for name in self._parts}
-        return closing_stop(self._placed[moving], self._placed[obstacle], positions)
+        return sweep_stop(self._placed[moving], self._placed[obstacle], positions, opening)

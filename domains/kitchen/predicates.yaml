@@ -1,6 +1,7 @@
 # How each predicate of domain.pddl is grounded from the world (the initial state is computed, never typed).
 # joint: fraction of the object's joint travel, 0 = closed end, 1 = open end (see cip_tamp/cip/conditions.py).
 # static: a relation the scene lists, e.g. (blocks door1 drawer1).
+# sweep: a relation of two parts read off the state and the scene's shapes (docs/predicates.md).
 # Between the two bands an object is neither open nor closed (ajar); skills then still apply.
 # 'open' is also every skill's success test β (cip_tamp/learning/tasks.py), so β implies the PDDL
 # effect. Door: 0.8 of its 105 deg is 84 deg. Measured (docs/control.md): with the door held at an
