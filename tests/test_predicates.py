@@ -193,3 +193,16 @@ def test_a_sweep_short_of_a_middle_band_is_refused(tmp_path):
     path.write_text(path.read_text().replace("short_of: closed", "short_of: ajar"))
     with pytest.raises(ConfigError, match="obstructs.sweep.short_of.*'ajar'.*must hold at exactly one end"):
         load_planning_domain(folder)
+
+
+def test_two_cabinets_side_by_side_relate_only_their_own_parts(kitchen):
+    domain, scene_domain = kitchen
+    first = scene_domain.objects[0]
+    c = first.cabinet
+    second = dataclasses.replace(first, name="cabinet2", pose=dataclasses.replace(first.pose, y=0.45),
+                                 cabinet=dataclasses.replace(c, door=dataclasses.replace(c.door, name="door2"),
+                                                             drawer=dataclasses.replace(c.drawer, name="drawer2")))
+    both = dataclasses.replace(scene_domain, objects=(first, second))
+    view = SceneView(both, both.sample_scene(0), {"door1": DOOR_OPEN, "door2": DOOR_OPEN, "drawer1": 0.25})
+    related = {f for f in ground(domain, view).facts if f[0] == "obstructs"}
+    assert related == {("obstructs", "drawer1", "door1")}

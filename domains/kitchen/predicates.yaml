@@ -2,7 +2,7 @@
 # joint: fraction of the object's joint travel, 0 = closed end, 1 = open end (see cip_tamp/cip/conditions.py).
 # static: a relation the scene lists, e.g. (blocks door1 drawer1).
 # sweep: a relation of two parts read off the state and the scene's shapes (docs/predicates.md).
-# Between the two bands an object is neither open nor closed (ajar); skills then still apply.
+# Between the closed and open bands an object is neither (the middle of that is ajar); skills then still apply.
 # 'open' is also every skill's success test β (cip_tamp/learning/tasks.py), so β implies the PDDL
 # effect. Door: 0.8 of its 105 deg is 84 deg. Measured (docs/control.md): with the door held at an
 # angle and a 30 N pull on the drawer handle, the drawer opened 0.166 m at 64 deg, 0.208 m at 68 deg
