@@ -19,7 +19,7 @@ from cip_tamp.errors import ConfigError
 from cip_tamp.scene.domain import Domain, load_domain
 from cip_tamp.schema import to_dict
 from cip_tamp.tamp import TaskPlannerProfile, load_planning_domain, parse_goal, plan_task
-from cip_tamp.tamp.grounding import ground
+from cip_tamp.tamp.grounding import ArticulatedObject, WorldSnapshot, ground
 from cip_tamp.tamp.scene_view import SceneView
 from cip_tamp.world import World
 
@@ -52,6 +52,16 @@ def test_obstructs_follows_the_drawer_not_the_scene(kitchen):
     assert ("obstructs", "drawer1", "door1") not in closed and ("blocks", "door1", "drawer1") in closed
     # a drawer within its 'closed' band never keeps the door from 'closed'
     assert ("obstructs", "drawer1", "door1") not in facts(kitchen, DOOR_OPEN, 0.05 * 0.25)
+
+
+def test_a_snapshot_states_where_parts_stop(kitchen):
+    """A state estimate without a scene (a real robot's) gives the stops; unstated ones stop nothing."""
+    domain, _ = kitchen
+    objects = {"door1": ArticulatedObject("door", DOOR_OPEN, 0.0, math.radians(105.0)),
+               "drawer1": ArticulatedObject("drawer", 0.25, 0.0, 0.25)}
+    held = WorldSnapshot(objects, stops={("door1", "drawer1", False): 0.7})
+    assert ("obstructs", "drawer1", "door1") in ground(domain, held).facts
+    assert ("obstructs", "drawer1", "door1") not in ground(domain, WorldSnapshot(objects)).facts
 
 
 @pytest.mark.parametrize("field, value, problem", [

@@ -1,4 +1,4 @@
-"""Where a part's closing sweep is stopped by another part, computed from the scene's own geometry.
+"""Where a part moving along its travel is stopped by another part, computed from the scene's own geometry.
 
 Why geometry and not a measured threshold: "the open drawer stops the door from closing" depends on how
 far the drawer sticks out, where the hinge is and how wide the door is -- a number measured for one

@@ -2,9 +2,9 @@
 
 Why a small read-only :class:`WorldView`: grounding needs only object names and types, each object's
 joint position and range, the scene's static relations and where one part moving stops against another
-(state-dependent relations such as an open drawer holding the door open). The PyBullet world, the planning scene or
-a plain :class:`WorldSnapshot` (tests, benchmarks, a real robot's state estimate) can all provide that,
-and the executor re-grounds after each step with the same code.
+(relations that depend on the state, such as an open drawer holding the door open). The PyBullet world,
+the planning scene or a plain :class:`WorldSnapshot` (tests, benchmarks, a real robot's state estimate)
+can all provide that, and the executor re-grounds after each step with the same code.
 """
 
 from __future__ import annotations

@@ -43,8 +43,7 @@ class SceneView:
 
     def __init__(self, domain: Domain, scene: Scene, positions: Mapping[str, float] | None = None) -> None:
         self._types, self._relations = _kinds(domain)
-        self._placed: dict[str, tuple[SceneObject, Part]] = scene.parts
-        self._parts: dict[str, Part] = {name: part for name, (_, part) in scene.parts.items()}
+        self._parts: dict[str, tuple[SceneObject, Part]] = scene.parts
         self._positions = dict(positions or {})
         unknown = sorted(set(self._positions) - set(self._parts))
         if unknown:
@@ -60,10 +59,13 @@ class SceneView:
     def object_types(self) -> Mapping[str, str]:
         return {name: self._types[name] for name in self._parts}
 
-    def _part(self, obj: str) -> Part:
+    def _placed(self, obj: str) -> tuple[SceneObject, Part]:
         if obj not in self._parts:
             raise UnknownNameError("object", obj, list(self._parts))
         return self._parts[obj]
+
+    def _part(self, obj: str) -> Part:
+        return self._placed(obj)[1]
 
     def joint_position(self, obj: str) -> float:
         return self._positions.get(obj, self._part(obj).closed)
@@ -77,4 +79,4 @@ class SceneView:
 
     def sweep_stop(self, moving: str, obstacle: str, opening: bool) -> float:
         positions = {self._part(name).joint: self.joint_position(name) for name in self._parts}
-        return sweep_stop(self._placed[moving], self._placed[obstacle], positions, opening)
+        return sweep_stop(self._placed(moving), self._placed(obstacle), positions, opening)
