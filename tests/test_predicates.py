@@ -87,7 +87,8 @@ def push(world: World, name: str, force: float, seconds: float, opening: bool) -
     for _ in range(int(seconds / world.dt)):
         q = world.object_joint_state(name)[0]
         here, ahead = (obj.link_poses({part.joint: a})[part.handle_link].translation for a in (q, q + step))
-        world.apply_force(obj.name, part.handle_link, force * (ahead - here) / np.linalg.norm(ahead - here), here)
+        direction = (ahead - here) / np.linalg.norm(ahead - here)
+        world.apply_force(obj.name, part.handle_link, force * direction, here)
         world.step_physics(1)
 
 
@@ -96,8 +97,9 @@ def resized(scale: float) -> Domain:
     domain = load_domain("kitchen")
     spec = domain.objects[0]
     c = spec.cabinet
-    cabinet = dataclasses.replace(c, width=c.width * scale, door=dataclasses.replace(c.door, width=c.door.width * scale),
-                                  drawer=dataclasses.replace(c.drawer, width=c.drawer.width * scale))
+    door = dataclasses.replace(c.door, width=c.door.width * scale)
+    drawer = dataclasses.replace(c.drawer, width=c.drawer.width * scale)
+    cabinet = dataclasses.replace(c, width=c.width * scale, door=door, drawer=drawer)
     return dataclasses.replace(domain, objects=(dataclasses.replace(spec, cabinet=cabinet),))
 
 
@@ -177,8 +179,8 @@ def test_a_sweep_towards_open_is_the_door_holding_the_drawer_in(holds_shut):
     scene = scene_domain.sample_scene(0)
     state = {deg: ground(holds_shut, SceneView(scene_domain, scene, {"door1": math.radians(deg)}))
              for deg in (0.0, 45.0, 90.0)}
-    assert state[0.0].holds("holds_shut", "door1", "drawer1") and state[45.0].holds("holds_shut", "door1", "drawer1")
-    assert not state[90.0].holds("holds_shut", "door1", "drawer1")
+    held = [state[deg].holds("holds_shut", "door1", "drawer1") for deg in (0.0, 45.0, 90.0)]
+    assert held == [True, True, False]
 
 
 @pytest.mark.parametrize("scale", [1.0, 1.15])
@@ -209,9 +211,10 @@ def test_two_cabinets_side_by_side_relate_only_their_own_parts(kitchen):
     domain, scene_domain = kitchen
     first = scene_domain.objects[0]
     c = first.cabinet
-    second = dataclasses.replace(first, name="cabinet2", pose=dataclasses.replace(first.pose, y=0.45),
-                                 cabinet=dataclasses.replace(c, door=dataclasses.replace(c.door, name="door2"),
-                                                             drawer=dataclasses.replace(c.drawer, name="drawer2")))
+    cabinet = dataclasses.replace(c, door=dataclasses.replace(c.door, name="door2"),
+                                  drawer=dataclasses.replace(c.drawer, name="drawer2"))
+    beside = dataclasses.replace(first.pose, y=0.45)
+    second = dataclasses.replace(first, name="cabinet2", pose=beside, cabinet=cabinet)
     both = dataclasses.replace(scene_domain, objects=(first, second))
     view = SceneView(both, both.sample_scene(0), {"door1": DOOR_OPEN, "door2": DOOR_OPEN, "drawer1": 0.25})
     related = {f for f in ground(domain, view).facts if f[0] == "obstructs"}

@@ -38,7 +38,7 @@ class SweepTest:
 @dataclass(frozen=True)
 class PredicateTest:
     """How a predicate is grounded: a ``joint`` test on its one object, ``static`` (a relation the scene
-    lists, e.g. ``(blocks door1 drawer1)``) or a ``sweep`` of two parts (e.g. ``(obstructs drawer1 door1)``)."""
+    lists, e.g. ``(blocks door1 drawer1)``) or a ``sweep`` of two parts (``(obstructs drawer1 door1)``)."""
 
     joint: JointFraction | None = None
     static: bool = False
@@ -46,7 +46,8 @@ class PredicateTest:
 
     def __post_init__(self) -> None:
         given = [self.joint is not None, self.static, self.sweep is not None]
-        require(sum(given) == 1, "joint", "give exactly one of 'joint: {...}', 'static: true' or 'sweep: {...}'")
+        require(sum(given) == 1, "joint",
+                "give exactly one of 'joint: {...}', 'static: true' or 'sweep: {...}'")
 
 
 @dataclass(frozen=True)
@@ -145,18 +146,18 @@ def _check_types(source: str, types: dict[str, str], predicates: dict[str, tuple
 
 def _check_sweep(source: str, pred: str, params: tuple[tuple[str, str], ...], sweep: SweepTest,
                  tests: dict[str, PredicateTest]) -> None:
-    names = [var for var, _ in params]
+    names, field = [var for var, _ in params], f"{pred}.sweep"
     if len(params) != 2:
-        raise ConfigError(source, f"{pred}.sweep", "a sweep relates two parts; the predicate needs two arguments")
+        raise ConfigError(source, field, "a sweep relates two parts; the predicate needs two arguments")
     if sweep.moving not in names:
-        raise ConfigError(source, f"{pred}.sweep.moving", f"'{sweep.moving}' is not a parameter of {pred} ({names})")
-    band = tests.get(sweep.short_of)
+        raise ConfigError(source, f"{field}.moving", f"'{sweep.moving}' is not a parameter of {pred} {names}")
+    band, short_of = tests.get(sweep.short_of), sweep.short_of
     if band is None or band.joint is None:
         joints = sorted(p for p, t in tests.items() if t.joint is not None)
-        raise ConfigError(source, f"{pred}.sweep.short_of", f"'{sweep.short_of}' is not a joint predicate ({joints})")
+        raise ConfigError(source, f"{field}.short_of", f"'{short_of}' is not a joint predicate ({joints})")
     if band.joint(0.0) == band.joint(1.0):
-        raise ConfigError(source, f"{pred}.sweep.short_of", f"'{sweep.short_of}' ({band.joint}) must hold at "
-                                                              "exactly one end of travel, like closed or open")
+        raise ConfigError(source, f"{field}.short_of", f"'{short_of}' ({band.joint}) must hold at exactly "
+                                                       "one end of travel, like closed or open")
 
 
 def available_planning_domains() -> list[str]:

@@ -36,7 +36,8 @@ def _shape_points(geometry: Box | Cylinder) -> np.ndarray:
         grid = np.stack(np.meshgrid(*(_grid(n) for n in size), indexing="ij"), -1).reshape(-1, 3)
         return grid[np.any(np.abs(grid) == 0.5, axis=1)] * size
     ring = max(12, int(np.ceil(2 * np.pi * geometry.radius / SPACING)))
-    angle, z = np.meshgrid(np.linspace(0.0, 2 * np.pi, ring, endpoint=False), _grid(geometry.length) * geometry.length)
+    angle, z = np.meshgrid(np.linspace(0.0, 2 * np.pi, ring, endpoint=False),
+                           _grid(geometry.length) * geometry.length)
     return np.stack([geometry.radius * np.cos(angle), geometry.radius * np.sin(angle), z], -1).reshape(-1, 3)
 
 
@@ -66,8 +67,13 @@ def _inside_any(links: list[Link], poses: Mapping[str, pin.SE3], points_W: np.nd
     return False
 
 
-def _within_reach(moving: tuple[SceneObject, Part], q: Mapping[str, float], points_L: Mapping[str, np.ndarray],
-                  obstacle_W: np.ndarray) -> bool:
+def _posed(points_L: Mapping[str, np.ndarray], X_FL: Mapping[str, pin.SE3]) -> np.ndarray:
+    """Each link's points (in its frame) in frame F, the link at ``X_FL``."""
+    return np.concatenate([pts @ X_FL[n].rotation.T + X_FL[n].translation for n, pts in points_L.items()])
+
+
+def _within_reach(moving: tuple[SceneObject, Part], q: Mapping[str, float],
+                  points_L: Mapping[str, np.ndarray], obstacle_W: np.ndarray) -> bool:
     """Can any pose of the moving part come near the obstacle? Its points keep their distance from the joint
     origin while it turns (plus the travel, if it slides): a cheap test that skips parts of other objects."""
     obj, part = moving
@@ -75,8 +81,7 @@ def _within_reach(moving: tuple[SceneObject, Part], q: Mapping[str, float], poin
     poses = obj.link_poses(q)
     X_WJ = poses[joint.parent] * joint.X_PJ
     X_JW = X_WJ.inverse()
-    reach = max(float(np.max(np.linalg.norm(pts @ (X_JW * poses[n]).rotation.T + (X_JW * poses[n]).translation,
-                                            axis=1), initial=0.0)) for n, pts in points_L.items())
+    reach = float(np.max(np.linalg.norm(_posed(points_L, {n: X_JW * poses[n] for n in points_L}), axis=1)))
     reach += abs(part.open - part.closed) if joint.type == "prismatic" else 0.0
     return bool(np.any(np.linalg.norm(obstacle_W - X_WJ.translation, axis=1) <= reach + SPACING))
 
@@ -105,9 +110,11 @@ def sweep_stop(moving: tuple[SceneObject, Part], obstacle: tuple[SceneObject, Pa
 
     def hits(fraction: float) -> bool:
         """Either part's surface points inside the other's shapes, ``moving`` at ``fraction``."""
-        m_poses = m_obj.link_poses(dict(q_m, **{m_part.joint: m_part.closed + fraction * (m_part.open - m_part.closed)}))
-        m_points = np.concatenate([pts @ m_poses[n].rotation.T + m_poses[n].translation for n, pts in m_points_L.items()])
-        return _inside_any(m_links, m_poses, o_points) or _inside_any(o_links, o_poses, m_points)
+        at = m_part.closed + fraction * (m_part.open - m_part.closed)
+        m_poses = m_obj.link_poses(dict(q_m, **{m_part.joint: at}))
+        if _inside_any(m_links, m_poses, o_points):
+            return True
+        return _inside_any(o_links, o_poses, _posed(m_points_L, m_poses))
 
     if hits(start):
         return start

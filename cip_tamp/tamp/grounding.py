@@ -42,8 +42,9 @@ class WorldView(Protocol):
         ...
 
     def sweep_stop(self, moving: str, obstacle: str, opening: bool) -> float:
-        """The fraction of ``moving``'s travel at which moving it from one end (closed if ``opening``, else
-        open) towards the other stops against ``obstacle`` where that is now (the far end: nothing stops it)."""
+        """The fraction of ``moving``'s travel at which moving it from one end (closed if ``opening``,
+        else open) towards the other stops against ``obstacle`` where that is now (the far end: nothing
+        stops it)."""
         ...
 
 
