@@ -3,7 +3,8 @@ predicate is grounded from the world, from ``domains/<name>/predicates.yaml``.
 
 Why two files: ``domain.pddl`` is plain PDDL any planner user can read (it has no actions -- those are
 compiled from the registered skills), and the grounding tests are data next to it, so a new domain
-needs no code. Every predicate must declare a test; a joint test applies to one-argument predicates.
+needs no code. Every predicate must declare a test: a joint band (one-argument predicates), a static
+relation the scene lists, or a sweep -- a two-part relation read off the state (docs/predicates.md).
 
 Why in ``scene``: training (a skill's β is the domain's ``open`` test) and planning both read the domain,
 so it sits below both; it needs only the joint test (:mod:`cip_tamp.scene.conditions`), PDDL parsing and
@@ -24,15 +25,29 @@ from cip_tamp.sexpr import PddlSyntaxError, SExpr, SList, Sym, read_sexpr
 
 
 @dataclass(frozen=True)
+class SweepTest:
+    """A relation of two parts read off the state: the ``moving`` argument (a parameter name of the
+    predicate, without ``?``), moved from the far end of its travel towards the band ``short_of`` (a joint
+    predicate holding at one end: ``closed`` or ``open``), is stopped by the other argument where that one
+    is now, before the band holds (:mod:`cip_tamp.scene.sweep`)."""
+
+    moving: str
+    short_of: str
+
+
+@dataclass(frozen=True)
 class PredicateTest:
-    """How a predicate is grounded: a ``joint`` test on its one object, or ``static`` (a relation the
-    scene lists, e.g. ``(blocks door1 drawer1)``)."""
+    """How a predicate is grounded: a ``joint`` test on its one object, ``static`` (a relation the scene
+    lists, e.g. ``(blocks door1 drawer1)``) or a ``sweep`` of two parts (``(obstructs drawer1 door1)``)."""
 
     joint: JointFraction | None = None
     static: bool = False
+    sweep: SweepTest | None = None
 
     def __post_init__(self) -> None:
-        require((self.joint is not None) != self.static, "joint", "give exactly one of 'joint: {...}' or 'static: true'")
+        given = [self.joint is not None, self.static, self.sweep is not None]
+        require(sum(given) == 1, "joint",
+                "give exactly one of 'joint: {...}', 'static: true' or 'sweep: {...}'")
 
 
 @dataclass(frozen=True)
@@ -62,6 +77,14 @@ class PlanningDomain:
     @property
     def static_predicates(self) -> set[str]:
         return {p for p, t in self.tests.items() if t.static}
+
+    def sweep(self, pred: str) -> tuple[int, JointFraction, bool]:
+        """A sweep predicate's moving argument (its position), the band it is stopped short of, and
+        whether the part moves towards open (the band holds at the open end) or towards closed."""
+        sweep = self.tests[pred].sweep
+        band = self.tests[sweep.short_of].joint if sweep else None
+        assert sweep is not None and band is not None, pred  # checked when the domain was loaded
+        return [var for var, _ in self.predicates[pred]].index(sweep.moving), band, band(1.0)
 
 
 class PlanningDomainError(CipTampError):
@@ -121,6 +144,22 @@ def _check_types(source: str, types: dict[str, str], predicates: dict[str, tuple
                 raise UnknownNameError("type", f"{type_name} (predicate {pred} ?{var})", sorted(known))
 
 
+def _check_sweep(source: str, pred: str, params: tuple[tuple[str, str], ...], sweep: SweepTest,
+                 tests: dict[str, PredicateTest]) -> None:
+    names, field = [var for var, _ in params], f"{pred}.sweep"
+    if len(params) != 2:
+        raise ConfigError(source, field, "a sweep relates two parts; the predicate needs two arguments")
+    if sweep.moving not in names:
+        raise ConfigError(source, f"{field}.moving", f"'{sweep.moving}' is not a parameter of {pred} {names}")
+    band, short_of = tests.get(sweep.short_of), sweep.short_of
+    if band is None or band.joint is None:
+        joints = sorted(p for p, t in tests.items() if t.joint is not None)
+        raise ConfigError(source, f"{field}.short_of", f"'{short_of}' is not a joint predicate ({joints})")
+    if band.joint(0.0) == band.joint(1.0):
+        raise ConfigError(source, f"{field}.short_of", f"'{short_of}' ({band.joint}) must hold at exactly "
+                                                       "one end of travel, like closed or open")
+
+
 def available_planning_domains() -> list[str]:
     return sorted(p.parent.name for p in data_dir("domains").glob("*/domain.pddl"))
 
@@ -152,4 +191,6 @@ def load_planning_domain(name_or_folder: str | Path) -> PlanningDomain:
             raise ConfigError(str(tests_path), pred, "missing; declare how this predicate is grounded")
         if tests[pred].joint is not None and len(params) != 1:
             raise ConfigError(str(tests_path), pred, "a joint test needs a one-argument predicate")
+        if (sweep := tests[pred].sweep) is not None:
+            _check_sweep(str(tests_path), pred, params, sweep, tests)
     return PlanningDomain(name, types, predicates, tests, str(folder))

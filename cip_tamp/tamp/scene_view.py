@@ -5,7 +5,8 @@ typed objects and static relations. This adapter is the one place that maps the 
 part is a ``door``, its drawer a ``drawer``, and a cabinet with both declares ``(blocks door drawer)``
 (its closed door physically stops the drawer). Joint positions come from ``positions`` (what a world
 measures) or default to the scene's initial state (what a freshly reset world starts in: each part
-closed unless the scene file's ``initial`` sets it).
+closed unless the scene file's ``initial`` sets it); where one part's motion stops against another is
+computed from the scene's geometry (:mod:`cip_tamp.scene.sweep`).
 """
 
 from __future__ import annotations
@@ -15,7 +16,8 @@ from typing import TYPE_CHECKING
 
 from cip_tamp.errors import UnknownNameError
 from cip_tamp.scene.articulation import Part
-from cip_tamp.scene.domain import Domain, Scene
+from cip_tamp.scene.domain import Domain, Scene, SceneObject
+from cip_tamp.scene.sweep import sweep_stop
 from cip_tamp.tamp.grounding import Fact
 
 if TYPE_CHECKING:
@@ -42,7 +44,7 @@ class SceneView:
 
     def __init__(self, domain: Domain, scene: Scene, positions: Mapping[str, float] | None = None) -> None:
         self._types, self._relations = _kinds(domain)
-        self._parts: dict[str, Part] = {name: part for name, (_, part) in scene.parts.items()}
+        self._parts: dict[str, tuple[SceneObject, Part]] = scene.parts
         self._positions = {**scene.initial_positions(), **(positions or {})}
         unknown = sorted(set(self._positions) - set(self._parts))
         if unknown:
@@ -58,10 +60,13 @@ class SceneView:
     def object_types(self) -> Mapping[str, str]:
         return {name: self._types[name] for name in self._parts}
 
-    def _part(self, obj: str) -> Part:
+    def _placed(self, obj: str) -> tuple[SceneObject, Part]:
         if obj not in self._parts:
             raise UnknownNameError("object", obj, list(self._parts))
         return self._parts[obj]
+
+    def _part(self, obj: str) -> Part:
+        return self._placed(obj)[1]
 
     def joint_position(self, obj: str) -> float:
         return self._positions.get(obj, self._part(obj).closed)
@@ -72,3 +77,7 @@ class SceneView:
 
     def relations(self) -> Iterable[Fact]:
         return tuple(self._relations)
+
+    def sweep_stop(self, moving: str, obstacle: str, opening: bool) -> float:
+        positions = {self._part(name).joint: self.joint_position(name) for name in self._parts}
+        return sweep_stop(self._placed(moving), self._placed(obstacle), positions, opening)
