@@ -6,6 +6,7 @@ A problem file names its domain and goal only: the objects and the initial state
 
 from __future__ import annotations
 
+from dataclasses import dataclass
 from pathlib import Path
 
 from cip_tamp.errors import CipTampError
@@ -16,6 +17,14 @@ from cip_tamp.sexpr import PddlSyntaxError, SList, Sym, read_sexpr
 
 class GoalError(CipTampError):
     """A goal that cannot be used (malformed, or a problem file that does not fit)."""
+
+
+@dataclass(frozen=True)
+class Goal:
+    """A goal as the user wrote it and as parsed (a run executes several in order)."""
+
+    text: str
+    formula: Formula
 
 
 def parse_goal(text: str) -> Formula:

@@ -123,18 +123,55 @@ class RunReport:
         return dataclasses.asdict(self)
 
     def save(self, path: Path | str) -> Path:
-        path = Path(path)
-        path.parent.mkdir(parents=True, exist_ok=True)
-        write_bytes(path, (json.dumps(self.to_dict(), indent=2) + "\n").encode())
-        return path
+        return _save(self.to_dict(), path)
 
 
-def run_failure(report: RunReport) -> str:
+@dataclass
+class SequenceReport:
+    """Goals run one after another in one world (``run --goal A --goal B``): each goal's own report, and
+    the run succeeded only if every goal was reached. Its JSON says ``"format": "goal-sequence"``; a
+    single goal's report.json stays a :class:`RunReport`."""
+
+    seed: int
+    goals: list[RunReport] = field(default_factory=list)  # the goals run, in order: a failed one is last
+    not_run: list[str] = field(default_factory=list)  # the goals after the first that failed
+    success: bool = False
+    failure: str = ""  # the first goal that failed, and why
+    unexpected_contacts: list[str] = field(default_factory=list)  # every goal's, in order
+    wall_time_s: float = 0.0
+    sim_time_s: float = 0.0
+
+    @classmethod
+    def of(cls, seed: int, goals: list[RunReport], not_run: list[str], wall_time_s: float,
+           sim_time_s: float) -> SequenceReport:
+        failed = [(k, g) for k, g in enumerate(goals, 1) if not g.success]
+        failure = "".join(f"goal {k} {g.goal}: {g.failure}" for k, g in failed[:1])
+        return cls(seed, goals, not_run, not failed and not not_run, failure,
+                   [c for g in goals for c in g.unexpected_contacts], wall_time_s, sim_time_s)
+
+    def to_dict(self) -> dict[str, Any]:
+        return {"format": "goal-sequence", **dataclasses.asdict(self)}
+
+    def save(self, path: Path | str) -> Path:
+        return _save(self.to_dict(), path)
+
+
+def _save(data: dict[str, Any], path: Path | str) -> Path:
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    write_bytes(path, (json.dumps(data, indent=2) + "\n").encode())
+    return path
+
+
+def run_failure(report: RunReport | SequenceReport) -> str:
     """Why a run failed, in one line ('' if it succeeded). A run stops on a failed step (no replan left,
     or replanning found no plan), so a failed last step is the one that finally failed -- an earlier
-    failure a replan redid is not; with every step done, the goal itself did not hold at the end."""
+    failure a replan redid is not; with every step done, the goal itself did not hold at the end. A
+    sequence of goals names its first failed goal."""
     if report.success:
         return ""
+    if isinstance(report, SequenceReport):
+        return report.failure
     last = report.steps[-1] if report.steps else None
     if last is None or last.success:
         return "the goal does not hold after the plan ran"
