@@ -11,7 +11,7 @@ from __future__ import annotations
 import argparse
 
 from cip_tamp.cli.run import add_run_arguments, execute
-from cip_tamp.tamp.goals import parse_goal
+from cip_tamp.tamp.goals import Goal, parse_goal
 
 DOMAIN, GOAL, SEED = "kitchen", "(open drawer1)", 1
 
@@ -23,4 +23,4 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    return execute(args, DOMAIN, GOAL, parse_goal(GOAL), not args.no_record)
+    return execute(args, DOMAIN, [Goal(GOAL, parse_goal(GOAL))], not args.no_record)

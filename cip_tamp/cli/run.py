@@ -2,7 +2,9 @@
 
 Prints the plan, one line per executed step, and where the report (``DIR/report.json``) and, with
 ``--record``, the recording (``DIR/run.gif``) went. Exit code 0 when the goal holds at the end, 1 when
-the execution failed (the report says where and why), 2 for bad input.
+the execution failed (the report says where and why), 2 for bad input. ``--goal`` repeated runs the
+goals in order in one world, each planned from where the previous left it, into one report; the first
+goal not reached stops the run.
 """
 
 from __future__ import annotations
@@ -12,10 +14,11 @@ import sys
 from pathlib import Path
 
 from cip_tamp.cli.arg_types import non_negative_int
-from cip_tamp.cli.goal_args import add_goal_arguments, resolve_goal
+from cip_tamp.cli.goal_args import add_goal_arguments, check_goals, resolve_goals
 from cip_tamp.cli.outputs import output_folder
 from cip_tamp.tamp.executor import ExecutorConfig
-from cip_tamp.tamp.report import StepReport
+from cip_tamp.tamp.goals import Goal
+from cip_tamp.tamp.report import RunReport, StepReport
 
 
 def add_run_arguments(parser: argparse.ArgumentParser, out: str, seed: int = 0) -> None:
@@ -40,23 +43,34 @@ def _print_step(step: StepReport) -> None:
           f"execute {step.execution_s:.1f} s)", file=sys.stderr, flush=True)
 
 
-def execute(args: argparse.Namespace, domain: str, goal_text: str, goal, record: bool) -> int:
+def execute(args: argparse.Namespace, domain: str, goals: list[Goal], record: bool) -> int:
     from cip_tamp.tamp.session import RunRequest, execute_goal
 
     output_folder(args.out)  # before the simulator starts: a bad --out must not cost the run
-    request = RunRequest(domain, goal_text, goal, args.seed, args.skills, args.out, record, args.gui,
-                         ExecutorConfig(max_grasps=args.max_grasps))
-    print(f"# {domain}, seed {args.seed}: executing {goal_text}", file=sys.stderr, flush=True)
-    report = execute_goal(request, _print_step)
-    print("plan:")
-    for line in report.plan:
-        print(f"  {line}")
-    verdict = "goal reached" if report.success else f"goal NOT reached: {report.failure}"
-    print(f"{verdict} in {report.wall_time_s:.1f} s wall ({report.sim_time_s:.1f} s simulated)")
+    check_goals(domain, goals, args.skills, args.seed)  # every goal, before the first one runs
+    first, *later = goals
+    request = RunRequest(domain, first.text, first.formula, args.seed, args.skills, args.out, record, args.gui,
+                         ExecutorConfig(max_grasps=args.max_grasps), tuple(later))
+    print(f"# {domain}, seed {args.seed}: executing {request.goals_text}", file=sys.stderr, flush=True)
+    report = execute_goal(request, _print_step, on_goal=lambda k, r: _print_goal(k, len(goals), r))
+    if len(goals) > 1:
+        reached = f"all {len(goals)} goals reached" if report.success else f"NOT all goals reached: {report.failure}"
+        print(f"{reached} in {report.wall_time_s:.1f} s wall ({report.sim_time_s:.1f} s simulated)")
     print(f"report: {args.out / 'report.json'}" + (f", recording: {args.out / 'run.gif'}" if record else ""))
     return 0 if report.success else 1
 
 
+def _print_goal(k: int, count: int, report: RunReport) -> None:
+    """A goal's plan and outcome, as it finishes (headed by its number when the run has several)."""
+    if count > 1:
+        print(f"goal {k} of {count}: {report.goal}")
+    print("plan:")
+    for line in report.plan:
+        print(f"  {line}")
+    verdict = "goal reached" if report.success else f"goal NOT reached: {report.failure}"
+    print(f"{verdict} in {report.wall_time_s:.1f} s wall ({report.sim_time_s:.1f} s simulated)", flush=True)
+
+
 def run(args: argparse.Namespace) -> int:
-    domain, goal_text, goal = resolve_goal(args)
-    return execute(args, domain, goal_text, goal, args.record)
+    domain, goals = resolve_goals(args)
+    return execute(args, domain, goals, args.record)

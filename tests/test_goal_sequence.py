@@ -1,0 +1,80 @@
+"""Goals in sequence in one world (``run --goal A --goal B``): every goal checked before anything runs,
+each planned from the world the previous one left, one report holding every goal."""
+
+from __future__ import annotations
+
+import json
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+from cli_fixtures import assert_refused
+
+from cip_tamp.paths import data_dir
+
+
+def _run(tmp_path: Path, *args: str) -> subprocess.CompletedProcess:
+    return subprocess.run([sys.executable, "-m", "cip_tamp.cli.main", "run", "--domain", "kitchen",
+                           "--out", str(tmp_path / "run"), *args], capture_output=True, text=True, check=False)
+
+
+@pytest.mark.slow
+def test_each_goal_is_planned_from_the_world_the_previous_goal_left(tmp_path):
+    """The door opened by goal 1 stays open: goal 2 plans the drawer alone (1 step, not 2), and goal 3,
+    which already holds, plans nothing (0 steps)."""
+    out = _run(tmp_path, "--goal", "(open door1)", "--goal", "(open drawer1)", "--goal", "(open door1)")
+    assert out.returncode == 0, out.stdout + out.stderr
+    report = json.loads((tmp_path / "run" / "report.json").read_text())
+    assert report["success"] and report["failure"] == "" and report["not_run"] == []
+    assert [g["goal"] for g in report["goals"]] == ["(open door1)", "(open drawer1)", "(open door1)"]
+    assert [g["plan"] for g in report["goals"]] == [["open_door door1"], ["open_drawer drawer1"], []]
+    assert [[s["action"] for s in g["steps"] if s["success"]] for g in report["goals"]] == [
+        ["open_door door1"], ["open_drawer drawer1"], []]
+    assert all(g["success"] for g in report["goals"])
+    assert report["wall_time_s"] >= sum(g["wall_time_s"] for g in report["goals"])
+    assert out.stdout.count("goal reached") == 3 and "all 3 goals reached" in out.stdout
+    assert "goal 2 of 3: (open drawer1)" in out.stdout
+
+
+@pytest.mark.slow
+def test_the_first_goal_that_fails_stops_the_run_and_is_named(tmp_path):
+    """(closed door1) holds in the reset kitchen, so it passes the check up front; once goal 1 opened the
+    door no registered skill closes it again: goal 2 fails, goal 3 never runs, goal 1's steps are kept."""
+    out = _run(tmp_path, "--goal", "(open door1)", "--goal", "(closed door1)", "--goal", "(open drawer1)")
+    assert out.returncode == 1, out.stdout + out.stderr
+    report = json.loads((tmp_path / "run" / "report.json").read_text())
+    assert not report["success"] and report["not_run"] == ["(open drawer1)"]
+    first, second = report["goals"]
+    assert first["success"] and [s["action"] for s in first["steps"]] == ["open_door door1"]
+    assert not second["success"] and second["steps"] == [] and "missing skill" in second["failure"]
+    assert report["failure"].startswith("goal 2 (closed door1): ") and "missing skill" in report["failure"]
+    assert "goal 2 of 3: (closed door1)" in out.stdout and "goal 3" not in out.stdout
+
+
+@pytest.mark.parametrize("goals, fragments", [
+    (("(open door1)", "(open drawer9)"), ("goal 2 (open drawer9)", "drawer9")),
+    (("(open door1)", "(open drawer1"), ("goal 2", "goal")),
+    (("(open door1)", "(and (open door1) (not (open door1)))"), ("goal 2", "contradicts itself")),
+])
+def test_every_goal_is_checked_before_anything_runs(goals, fragments, tmp_path, capsys):
+    args = [a for goal in goals for a in ("--goal", goal)]
+    assert_refused(capsys, "run", "--domain", "kitchen", *args, "--out", str(tmp_path / "run"), fragments=fragments)
+    assert not (tmp_path / "run").exists()
+
+
+def test_a_later_goal_no_registered_skill_reaches_is_refused_up_front(tmp_path, capsys):
+    """With the door skill alone, the drawer is out of reach whatever goal 1 leaves behind: any state a
+    run gets to is reached from the reset scene by the same skills, so the check from there is sound."""
+    skills = tmp_path / "skills"
+    shutil.copytree(data_dir("skills") / "open_door", skills / "open_door")
+    assert_refused(capsys, "run", "--domain", "kitchen", "--skills", str(skills), "--goal", "(open door1)",
+                   "--goal", "(open drawer1)", "--out", str(tmp_path / "run"),
+                   fragments=("goal 2 (open drawer1)", "missing skill"))
+    assert not (tmp_path / "run").exists()
+
+
+def test_plan_takes_one_goal_and_says_where_sequences_go(capsys):
+    assert_refused(capsys, "plan", "--domain", "kitchen", "--goal", "(open door1)", "--goal", "(open drawer1)",
+                   fragments=("one --goal", "cip-tamp run"))
