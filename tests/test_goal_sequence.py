@@ -10,7 +10,7 @@ import sys
 from pathlib import Path
 
 import pytest
-from cli_fixtures import assert_refused
+from cli_fixtures import assert_refused, run_cli
 
 from cip_tamp.paths import data_dir
 
@@ -78,3 +78,18 @@ def test_a_later_goal_no_registered_skill_reaches_is_refused_up_front(tmp_path, 
 def test_plan_takes_one_goal_and_says_where_sequences_go(capsys):
     assert_refused(capsys, "plan", "--domain", "kitchen", "--goal", "(open door1)", "--goal", "(open drawer1)",
                    fragments=("one --goal", "cip-tamp run"))
+
+
+@pytest.mark.slow
+def test_evaluate_runs_the_goals_in_sequence_in_each_scene(capsys):
+    """Goals that hold in the reset kitchen: one real scene, no motion; the result names both goals."""
+    code, out, err = run_cli(capsys, "evaluate", "--domain", "kitchen", "--goal", "(closed door1)",
+                             "--goal", "(closed drawer1)", "--scenes", "1", "--json")
+    assert code == 0, err
+    result = json.loads(out)
+    assert result["goal"] == "(closed door1) then (closed drawer1)" and result["success_rate"] == 1.0
+
+
+def test_evaluate_checks_every_goal_before_the_first_scene(capsys):
+    assert_refused(capsys, "evaluate", "--domain", "kitchen", "--goal", "(closed door1)", "--goal", "(open drawer9)",
+                   "--scenes", "3", fragments=("goal 2 (open drawer9)", "drawer9"))

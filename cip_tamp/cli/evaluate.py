@@ -1,5 +1,6 @@
 """``cip-tamp evaluate``: a goal over N randomised scenes (seeds S, S+1, ...): success rate and the
-failure reasons tallied. ``--json`` prints one JSON object; ``--ray`` runs the scenes in parallel.
+failure reasons tallied; ``--goal`` repeated: the goals in sequence in each scene, a success when all
+hold. ``--json`` prints one JSON object; ``--ray`` runs the scenes in parallel.
 
 Bad input (the domain, the skills, the goal) exits 2 before the first scene; ``--min-success`` makes a
 measured rate below it exit 1, so a script can fail on it."""
@@ -11,7 +12,7 @@ import json
 import sys
 
 from cip_tamp.cli.arg_types import non_negative_int, positive_int, rate
-from cip_tamp.cli.goal_args import add_goal_arguments, check_goal, resolve_goal
+from cip_tamp.cli.goal_args import add_goal_arguments, check_goals, resolve_goals
 from cip_tamp.tamp.executor import ExecutorConfig
 
 
@@ -32,16 +33,18 @@ def run(args: argparse.Namespace) -> int:
     from cip_tamp.tamp.evaluation import evaluate
     from cip_tamp.tamp.session import RunRequest
 
-    domain, goal_text, goal = resolve_goal(args)
+    domain, goals = resolve_goals(args)
     config = ExecutorConfig(max_grasps=args.max_grasps)
-    check_goal(domain, goal, args.skills, args.seed)
-    request = RunRequest(domain, goal_text, goal, args.seed, args.skills, config=config)
+    check_goals(domain, goals, args.skills, args.seed)
+    first, *later = goals
+    request = RunRequest(domain, first.text, first.formula, args.seed, args.skills, config=config,
+                         later_goals=tuple(later))
     result = evaluate(request, args.scenes, args.address, args.ray or args.address is not None,
                       progress=not args.json)
     if args.json:
         print(json.dumps(result))
         return _verdict(result["success_rate"], args.min_success)
-    print(f"{domain}: {goal_text} over {args.scenes} scenes from seed {args.seed}")
+    print(f"{domain}: {request.goals_text} over {args.scenes} scenes from seed {args.seed}")
     print(f"  success rate {result['success_rate']:.0%}; runs with unexpected contacts "
           f"{result['runs_with_unexpected_contacts']}; median {result['median_wall_s']:.1f} s per scene")
     for reason, count in result["failures"].items():

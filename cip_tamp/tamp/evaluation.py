@@ -65,7 +65,7 @@ def evaluate(request: RunRequest, scenes: int, ray_address: str | None = None, u
         rows = _on_ray(requests, ray_address, bar) if use_ray else _locally(requests, bar)
     wins = sum(r["success"] for r in rows)
     return {
-        "domain": request.domain, "goal": request.goal_text, "first_seed": request.seed, "scenes": scenes,
+        "domain": request.domain, "goal": request.goals_text, "first_seed": request.seed, "scenes": scenes,
         "success_rate": wins / scenes,
         "failures": dict(Counter(r["reason"] for r in rows if not r["success"]).most_common()),
         "runs_with_unexpected_contacts": sum(r["contacts"] > 0 for r in rows),
