@@ -20,6 +20,13 @@ def _run(tmp_path: Path, *args: str) -> subprocess.CompletedProcess:
                            "--out", str(tmp_path / "run"), *args], capture_output=True, text=True, check=False)
 
 
+def _library(tmp_path: Path, *names: str) -> Path:
+    """A skill library of these shipped skills only: what the test needs, whatever else gets shipped."""
+    for name in names:
+        shutil.copytree(data_dir("skills") / name, tmp_path / "skills" / name)
+    return tmp_path / "skills"
+
+
 @pytest.mark.slow
 def test_each_goal_is_planned_from_the_world_the_previous_goal_left(tmp_path):
     """The door opened by goal 1 stays open: goal 2 plans the drawer alone (1 step, not 2), and goal 3,
@@ -41,8 +48,11 @@ def test_each_goal_is_planned_from_the_world_the_previous_goal_left(tmp_path):
 @pytest.mark.slow
 def test_the_first_goal_that_fails_stops_the_run_and_is_named(tmp_path):
     """(closed door1) holds in the reset kitchen, so it passes the check up front; once goal 1 opened the
-    door no registered skill closes it again: goal 2 fails, goal 3 never runs, goal 1's steps are kept."""
-    out = _run(tmp_path, "--goal", "(open door1)", "--goal", "(closed door1)", "--goal", "(open drawer1)")
+    door no registered skill (the opening ones only) closes it again: goal 2 fails, goal 3 never runs,
+    goal 1's steps are kept."""
+    skills = _library(tmp_path, "open_door", "open_drawer")
+    out = _run(tmp_path, "--skills", str(skills), "--goal", "(open door1)", "--goal", "(closed door1)",
+               "--goal", "(open drawer1)")
     assert out.returncode == 1, out.stdout + out.stderr
     report = json.loads((tmp_path / "run" / "report.json").read_text())
     assert not report["success"] and report["not_run"] == ["(open drawer1)"]
@@ -67,8 +77,7 @@ def test_every_goal_is_checked_before_anything_runs(goals, fragments, tmp_path, 
 def test_a_later_goal_no_registered_skill_reaches_is_refused_up_front(tmp_path, capsys):
     """With the door skill alone, the drawer is out of reach whatever goal 1 leaves behind: any state a
     run gets to is reached from the reset scene by the same skills, so the check from there is sound."""
-    skills = tmp_path / "skills"
-    shutil.copytree(data_dir("skills") / "open_door", skills / "open_door")
+    skills = _library(tmp_path, "open_door")
     assert_refused(capsys, "run", "--domain", "kitchen", "--skills", str(skills), "--goal", "(open door1)",
                    "--goal", "(open drawer1)", "--out", str(tmp_path / "run"),
                    fragments=("goal 2 (open drawer1)", "missing skill"))
@@ -80,7 +89,6 @@ def test_plan_takes_one_goal_and_says_where_sequences_go(capsys):
                    fragments=("one --goal", "cip-tamp run"))
 
 
-@pytest.mark.slow
 def test_evaluate_runs_the_goals_in_sequence_in_each_scene(capsys):
     """Goals that hold in the reset kitchen: one real scene, no motion; the result names both goals."""
     code, out, err = run_cli(capsys, "evaluate", "--domain", "kitchen", "--goal", "(closed door1)",
