@@ -42,7 +42,7 @@ def test_each_goal_is_planned_from_the_world_the_previous_goal_left(tmp_path):
     assert all(g["success"] for g in report["goals"])
     assert report["wall_time_s"] >= sum(g["wall_time_s"] for g in report["goals"])
     assert out.stdout.count("goal reached") == 3 and "all 3 goals reached" in out.stdout
-    assert "goal 2 of 3: (open drawer1)" in out.stdout
+    assert "goal 2 of 3: (open drawer1)" in out.stdout and "plan: empty, the goal already holds" in out.stdout
 
 
 @pytest.mark.slow

@@ -18,7 +18,7 @@ from cip_tamp.cli.goal_args import add_goal_arguments, check_goals, resolve_goal
 from cip_tamp.cli.outputs import output_folder
 from cip_tamp.tamp.executor import ExecutorConfig
 from cip_tamp.tamp.goals import Goal
-from cip_tamp.tamp.report import RunReport, StepReport
+from cip_tamp.tamp.report import RunReport, SequenceReport, StepReport
 
 
 def add_run_arguments(parser: argparse.ArgumentParser, out: str, seed: int = 0) -> None:
@@ -54,8 +54,7 @@ def execute(args: argparse.Namespace, domain: str, goals: list[Goal], record: bo
     print(f"# {domain}, seed {args.seed}: executing {request.goals_text}", file=sys.stderr, flush=True)
     report = execute_goal(request, _print_step, on_goal=lambda k, r: _print_goal(k, len(goals), r))
     if len(goals) > 1:
-        reached = f"all {len(goals)} goals reached" if report.success else f"NOT all goals reached: {report.failure}"
-        print(f"{reached} in {report.wall_time_s:.1f} s wall ({report.sim_time_s:.1f} s simulated)")
+        print(_verdict(f"all {len(goals)} goals reached", "NOT all goals reached", report))
     print(f"report: {args.out / 'report.json'}" + (f", recording: {args.out / 'run.gif'}" if record else ""))
     return 0 if report.success else 1
 
@@ -64,11 +63,16 @@ def _print_goal(k: int, count: int, report: RunReport) -> None:
     """A goal's plan and outcome, as it finishes (headed by its number when the run has several)."""
     if count > 1:
         print(f"goal {k} of {count}: {report.goal}")
-    print("plan:")
-    for line in report.plan:
-        print(f"  {line}")
-    verdict = "goal reached" if report.success else f"goal NOT reached: {report.failure}"
-    print(f"{verdict} in {report.wall_time_s:.1f} s wall ({report.sim_time_s:.1f} s simulated)", flush=True)
+    if report.plan:
+        print("plan:", *(f"  {line}" for line in report.plan), sep="\n")
+    else:
+        print("plan: empty, the goal already holds" if report.success else "plan: none")
+    print(_verdict("goal reached", "goal NOT reached", report), flush=True)
+
+
+def _verdict(reached: str, not_reached: str, report: RunReport | SequenceReport) -> str:
+    times = f"{report.wall_time_s:.1f} s wall ({report.sim_time_s:.1f} s simulated)"
+    return f"{reached} in {times}" if report.success else f"{not_reached} after {times}: {report.failure}"
 
 
 def run(args: argparse.Namespace) -> int:
