@@ -12,7 +12,11 @@ from pathlib import Path
 import pytest
 from cli_fixtures import assert_refused, run_cli
 
+from cip_tamp.control.execution import ExecutionReport
 from cip_tamp.paths import data_dir
+from cip_tamp.tamp import SkillLibrary, load_planning_domain, parse_goal
+from cip_tamp.tamp.executor import Executor
+from cip_tamp.world import World
 
 
 def _run(tmp_path: Path, *args: str) -> subprocess.CompletedProcess:
@@ -101,3 +105,18 @@ def test_evaluate_runs_the_goals_in_sequence_in_each_scene(capsys):
 def test_evaluate_checks_every_goal_before_the_first_scene(capsys):
     assert_refused(capsys, "evaluate", "--domain", "kitchen", "--goal", "(closed door1)", "--goal", "(open drawer9)",
                    "--scenes", "3", fragments=("goal 2 (open drawer9)", "drawer9"))
+
+
+def test_each_goal_reports_only_the_contacts_of_its_own_run():
+    """One executor runs every goal of a sequence: a goal's report must not hold (nor later gain) the
+    unexpected contacts of another goal's motions. Each run ends with a transit home; here that transit
+    reports one touch."""
+    touch = ExecutionReport("transit", 0.0, 0.0, 0.0, frozenset({("panda_hand", "cabinet1", "door")}))
+    with World.from_domain("kitchen", seed=0) as world:
+        executor = Executor(world, SkillLibrary(), load_planning_domain("kitchen"))
+        go_home = executor._go_home
+        executor._go_home = lambda seed=0: executor._record([touch]) is None and go_home(seed)
+        first = executor.run("(closed door1)", parse_goal("(closed door1)"))
+        second = executor.run("(closed drawer1)", parse_goal("(closed drawer1)"))
+    assert first.success and second.success
+    assert first.unexpected_contacts == second.unexpected_contacts == ["transit: panda_hand touched cabinet1/door"]

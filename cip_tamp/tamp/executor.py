@@ -231,7 +231,7 @@ class Executor:
 
     def run(self, goal_text: str, goal: Formula, on_step: Callable[[StepReport], None] | None = None) -> RunReport:
         """Plan ``goal`` from the grounded world and execute it; ``on_step`` sees each step's report."""
-        t0, sim0 = time.perf_counter(), self.world.time
+        t0, sim0, touched = time.perf_counter(), self.world.time, len(self._touches)
         report = RunReport(goal_text, self.seed)
         plan = self.plan(goal)  # a goal no skill reaches raises here: nothing has moved yet
         report.plan = [str(s) for s in plan.steps]
@@ -254,7 +254,7 @@ class Executor:
         self._go_home(self.seed)
         report.success = not stopped and evaluate(goal, self._state())
         report.failure = run_failure(report)
-        report.unexpected_contacts = self._touches
+        report.unexpected_contacts = self._touches[touched:]  # this goal's only: one executor runs a sequence
         report.wall_time_s = time.perf_counter() - t0
         report.sim_time_s = self.world.time - sim0
         return report
