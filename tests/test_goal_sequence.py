@@ -115,7 +115,12 @@ def test_each_goal_reports_only_the_contacts_of_its_own_run():
     with World.from_domain("kitchen", seed=0) as world:
         executor = Executor(world, SkillLibrary(), load_planning_domain("kitchen"))
         go_home = executor._go_home
-        executor._go_home = lambda seed=0: executor._record([touch]) is None and go_home(seed)
+
+        def touching_go_home(seed: int = 0) -> bool:
+            executor._record([touch])
+            return go_home(seed)
+
+        executor._go_home = touching_go_home
         first = executor.run("(closed door1)", parse_goal("(closed door1)"))
         second = executor.run("(closed drawer1)", parse_goal("(closed drawer1)"))
     assert first.success and second.success

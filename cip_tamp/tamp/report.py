@@ -144,9 +144,9 @@ class SequenceReport:
     @classmethod
     def of(cls, seed: int, goals: list[RunReport], not_run: list[str], wall_time_s: float,
            sim_time_s: float) -> SequenceReport:
-        failed = [(k, g) for k, g in enumerate(goals, 1) if not g.success]
-        failure = "".join(f"goal {k} {g.goal}: {g.failure}" for k, g in failed[:1])
-        return cls(seed, goals, not_run, not failed and not not_run, failure,
+        failed = next(((k, g) for k, g in enumerate(goals, 1) if not g.success), None)
+        failure = f"goal {failed[0]} {failed[1].goal}: {failed[1].failure}" if failed else ""
+        return cls(seed, goals, not_run, failed is None and not not_run, failure,
                    [c for g in goals for c in g.unexpected_contacts], wall_time_s, sim_time_s)
 
     def to_dict(self) -> dict[str, Any]:
