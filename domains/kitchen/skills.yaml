@@ -1,0 +1,56 @@
+# Learnable skills of this domain (format: docs/skills.md). `cip-tamp train --domain DOMAIN --skill NAME`
+# trains one; the skill file it writes takes its PDDL and its success test beta from here.
+# Door and drawer handles are met from 0.3 rad above as well as level (see domains/door/skills.yaml).
+# setup: parts put inside a predicate's band (its middle) at every reset, e.g. the door open so the
+# drawer behind it can move.
+open_door:
+  task: open_door
+  object_type: door
+  part: door1
+  direction: open
+  success: open
+  precondition: ["(not (open ?o))"]
+  add: ["(open ?o)"]
+  delete: ["(closed ?o)"]
+  horizon: 100
+  grasp_pitches: [0.0, 0.3]
+  demos: 10
+open_drawer:
+  task: open_drawer
+  object_type: drawer
+  part: drawer1
+  direction: open
+  success: open
+  precondition: ["(not (open ?o))", "(forall (?b - door) (imply (blocks ?b ?o) (open ?b)))"]
+  add: ["(open ?o)"]
+  delete: ["(closed ?o)"]
+  horizon: 100
+  grasp_pitches: [0.0, 0.3]
+  demos: 10
+  setup: {door1: open}
+close_drawer:
+  task: close_drawer
+  object_type: drawer
+  part: drawer1
+  direction: close
+  success: closed
+  precondition: ["(not (closed ?o))", "(forall (?b - door) (imply (blocks ?b ?o) (open ?b)))"]
+  add: ["(closed ?o)"]
+  delete: ["(open ?o)"]
+  horizon: 100
+  grasp_pitches: [0.0, 0.3]
+  demos: 10
+  setup: {door1: open, drawer1: open}
+close_door:
+  task: close_door
+  object_type: door
+  part: door1
+  direction: close
+  success: closed
+  precondition: ["(not (closed ?o))"]
+  add: ["(closed ?o)"]
+  delete: ["(open ?o)"]
+  horizon: 100
+  grasp_pitches: [0.0, 0.3]
+  demos: 10
+  setup: {door1: open}

@@ -1,0 +1,13 @@
+# Learnable skills of this domain (format: docs/skills.md). `cip-tamp train --domain DOMAIN --skill NAME`
+# trains one; the skill file it writes takes its PDDL and its success test beta from here.
+push_slide:
+  task: slide  # --task slide
+  object_type: slide
+  part: slide1
+  direction: open
+  success: open
+  precondition: ["(not (open ?o))"]
+  add: ["(open ?o)"]
+  delete: ["(closed ?o)"]
+  horizon: 100
+  demos: 10
