@@ -24,6 +24,7 @@ from cip_tamp.control import (
     grip_mirrored,
     opening,
 )
+from cip_tamp.scene.conditions import JointFraction
 
 PUSHING = 0.05  # |Δp| action entries above this count as pushing for B's stuck test
 
@@ -38,13 +39,16 @@ class PolicyPhase:
     """β and B of one execution of a policy on ``part``; call :meth:`step` once per control step with
     an action read as ``reading`` says (the skill's; default the robot's)."""
 
-    def __init__(self, loop: ControlLoop, part: str, success_fraction: float,
+    def __init__(self, loop: ControlLoop, part: str, success: float | JointFraction,
                  failure: FailureConfig | None = None, reading: ActionConfig | None = None) -> None:
+        """``success``: β as a joint test in fractions of travel, or a fraction to reach (open at least)."""
         self.loop, self.part, self.reading = loop, part, reading
         self.object, self.part_spec = loop.world.scene.part(part)
         self.travel = abs(self.part_spec.open - self.part_spec.closed)
-        self.termination = Termination(loop.world.robot.spec, SuccessConfig(part, success_fraction * self.travel),
-                                       failure or FailureConfig())
+        test = success if isinstance(success, JointFraction) else JointFraction(at_least=success)
+        beta = SuccessConfig(part, None if test.at_least is None else test.at_least * self.travel,
+                             None if test.at_most is None else test.at_most * self.travel)
+        self.termination = Termination(loop.world.robot.spec, beta, failure or FailureConfig())
         self._held = False  # after the last step: σ keeps a held handle held (SafetyConfig.hold_grasp)
         self.mirrored = False  # the grip frame's half turn, fixed for the execution at reset()
 

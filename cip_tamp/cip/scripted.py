@@ -20,6 +20,7 @@ from cip_tamp.action_config import WORLD_READING, ActionConfig
 from cip_tamp.cip.interface import InitiationSet, Policy
 from cip_tamp.cip.spec import SkillSpec
 from cip_tamp.control import encode_action, grip_mirrored
+from cip_tamp.scene.conditions import travel_fraction
 from cip_tamp.world import World
 
 
@@ -32,9 +33,10 @@ class HandleFollower:
         self.lead, self.stiffness, self.reading = lead, stiffness, reading
         self.world: World | None = None
 
-    def start(self, world: World, part: str) -> None:
-        """Bind to ``part`` with the hand already holding its handle: the grasp offset is kept from here."""
-        self.world, self.part = world, part
+    def start(self, world: World, part: str, towards: float | None = None) -> None:
+        """Bind to ``part`` with the hand already holding its handle: the grasp offset is kept from here.
+        ``towards``: the fraction of travel to drive the joint to (0 closed, 1 open); default: open."""
+        self.world, self.part, self.towards = world, part, towards
         self.object, self.part_spec = world.scene.part(part)
         X_WH, X_WT = self.handle_pose(), world.proprioception().X_WT
         self.X_HT = X_WH.inverse() * X_WT
@@ -47,10 +49,13 @@ class HandleFollower:
         return self.object.link_poses(joints)[self.part_spec.handle_link]
 
     def _lead(self, q: float) -> float:
-        """Joint increment moving the handle ``lead`` metres towards open (rad or m)."""
+        """Joint increment moving the handle ``lead`` metres towards open, or towards ``towards`` (rad or m)."""
         eps = 1e-3
         speed = np.linalg.norm(self.handle_pose(q + eps).translation - self.handle_pose(q).translation) / eps
-        return math.copysign(self.lead / max(speed, 1e-3), self.part_spec.open - self.part_spec.closed)
+        sign = self.part_spec.open - self.part_spec.closed
+        if self.towards is not None:
+            sign *= self.towards - travel_fraction(q, self.part_spec.closed, self.part_spec.open)
+        return math.copysign(self.lead / max(speed, 1e-3), sign)
 
     def __call__(self, observation: np.ndarray | None = None) -> np.ndarray:
         if self.world is None:

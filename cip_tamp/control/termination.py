@@ -54,13 +54,27 @@ class Verdict(NamedTuple):
 
 @dataclass(frozen=True)
 class SuccessConfig:
-    """β of one task: ``part``'s joint at least ``threshold`` (rad or m) open."""
+    """β of one task: ``part``'s joint at least ``threshold`` and/or at most ``at_most`` (rad or m) open --
+    an opening skill gives the first, a closing one the second, one reaching a band both."""
 
     part: str
-    threshold: float
+    threshold: float | None = None
+    at_most: float | None = None
 
     def __post_init__(self) -> None:
-        require(self.threshold > 0, "threshold", "expected a positive displacement (rad or m) from closed")
+        require(self.threshold is not None or self.at_most is not None, "threshold", "give threshold and/or at_most")
+        require(self.threshold is None or self.threshold > 0, "threshold",
+                "expected a positive displacement (rad or m) from closed")
+        require(self.at_most is None or self.at_most >= 0, "at_most", "expected a displacement (rad or m) >= 0")
+
+    def reached(self, opening: float) -> bool:
+        return ((self.threshold is None or opening >= self.threshold)
+                and (self.at_most is None or opening <= self.at_most))
+
+    def describe(self, opening: float) -> str:
+        bounds = ([f">= {self.threshold:.3f}"] if self.threshold is not None else []) + (
+            [f"<= {self.at_most:.3f}"] if self.at_most is not None else [])
+        return f"{self.part} open by {opening:.3f} {' and '.join(bounds)}"
 
 
 @dataclass(frozen=True)
@@ -113,9 +127,8 @@ class Termination:
         """Judge one control step."""
         self.step += 1
         f = self.failure
-        if ev.opening >= self.success.threshold:
-            return Verdict(Reason.SUCCESS, self.step, f"{self.success.part} open by {ev.opening:.3f} "
-                                                      f">= {self.success.threshold:.3f}")
+        if self.success.reached(ev.opening):
+            return Verdict(Reason.SUCCESS, self.step, self.success.describe(ev.opening))
         bad = np.flatnonzero((ev.q < self.lower) | (ev.q > self.upper))
         if bad.size:
             i = int(bad[0])
