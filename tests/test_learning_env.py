@@ -186,7 +186,7 @@ def test_the_expert_opens_the_door_from_the_grasp_training_settles_on():
                 _, _, terminated, truncated, step = env.step(expert())
                 if terminated or truncated:
                     break
-            outcomes.append(step["success"] and step["fraction"] >= env.task.success_fraction)
+            outcomes.append(step["success"] and env.task.success_test(step["fraction"]))
     finally:
         env.close()
     assert sum(outcomes) >= 2, outcomes

@@ -1,4 +1,5 @@
-"""``cip-tamp train --task door --ablation cip_bc --episodes 50 --seed 0 --out runs/door-cip_bc-0``.
+"""``cip-tamp train --task door --ablation cip_bc --episodes 50 --seed 0 --out runs/door-cip_bc-0``, or any
+defined skill: ``cip-tamp train --domain kitchen --skill close_drawer [--definitions my_skills.yaml] ...``.
 
 Trains one CIP policy with TD3 (+ BC and Q-filter when the ablation has demonstrations), evaluates
 every ``--eval-every`` episodes, checkpoints atomically (``--resume`` continues a killed run exactly) and
@@ -23,10 +24,11 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
+    train_args = dataclass_from_args(TrainArgs, args)  # checks the skill's definition: a bad one writes nothing
     output_folder(args.out)  # before any episode: a bad --out must not cost the run
     if args.skill_out:
         output_folder(args.skill_out, "--skill-out")
-    trainer = Trainer(dataclass_from_args(TrainArgs, args))
+    trainer = Trainer(train_args)
     state = trainer.train()
     if args.skill_out:
         trainer.save_skill(Path(args.skill_out))

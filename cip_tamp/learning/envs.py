@@ -7,7 +7,7 @@ and the handle's position relative to the TCP (3, m). Action: the 13-D impedance
 :mod:`cip_tamp.control.action` in [−1, 1], read with the robot's scales and stiffness floor in
 ``action_frame`` (:data:`~cip_tamp.action_config.TRAINING_FRAME`, the hand's axes, by default; the env's
 ``reading``). Control at 20 Hz; an episode ends on β (success), on B (joint limit, contact lost, stuck --
-terminated) or after ``Task.horizon`` steps (truncated, 5 s; twice that from home, where the arm must reach
+terminated) or after the definition's ``horizon`` steps (truncated, 5 s; twice that from home, where the arm must reach
 and grasp first).
 
 Registered as ``cip_tamp/<task>-<ablation>-v1`` when :mod:`cip_tamp.learning` is imported (or by
@@ -15,8 +15,8 @@ Registered as ``cip_tamp/<task>-<ablation>-v1`` when :mod:`cip_tamp.learning` is
 v1: actions are read in the hand's axes by default (v0 read them in the robot base's axes and is no
 longer registered). ``render_mode="rgb_array"``: :meth:`CipEnv.render` is a 320x240 overview camera image.
 
-Reset (``options`` may pin ``scene_seed``): a scene drawn from the domain, parts named in
-``Task.preset_open`` set open, then the start: at home with the hand open (``e2e``), or at a grasp on the
+Reset (``options`` may pin ``scene_seed``): a scene drawn from the domain, the parts the definition's
+``setup`` names put in the middle of their predicate's band, then the start: at home with the hand open (``e2e``), or at a grasp on the
 handle chosen uniformly or by the initiation set (UCB while ``learn_initiation``, else the grasp with
 the best smoothed success rate so far, see
 :meth:`~cip_tamp.cip.initiation.GraspInitiationSet.ranked_by_success`), with naive or ranked IK, reached by ``start_mode`` (see :mod:`cip_tamp.learning.head`) and closed. With
@@ -50,14 +50,13 @@ from cip_tamp.learning.grasps import (
     start_grasp,
 )
 from cip_tamp.learning.head import StartMode, move_to_grasp
-from cip_tamp.learning.rewards import RewardConfig, potential, reward
-from cip_tamp.learning.tasks import ABLATIONS, TASKS, ablation, task
+from cip_tamp.learning.rewards import RewardConfig, potential, progress, reward
+from cip_tamp.learning.tasks import ABLATIONS, TASKS, Task, ablation, task
 from cip_tamp.motion import PlanningScene, load_profile
 from cip_tamp.scene import Link
 from cip_tamp.world import World, WorldConfig
 from cip_tamp.world.recorder import overview_camera
 
-PRESET_FRACTION = 0.9  # where preset-open parts are put (above the 'open' predicate's 0.8)
 HOME_HORIZON_FACTOR = 2  # a start at home must also reach and grasp: twice the steps (the expert needs ~55)
 SCENE_DRAWS = 20  # scene draws tried before giving up on finding a reachable grasp
 ENV_VERSION = 1  # bumped whenever an env's behaviour changes (v1: the hand's axes by default)
@@ -68,7 +67,7 @@ def env_id(task_name: str, ablation_name: str) -> str:
     return f"cip_tamp/{task_name}-{ablation_name}-v{ENV_VERSION}"
 
 
-def episode_horizon(task_name: str, ablation_name: str) -> int:
+def episode_horizon(task_name: str | Task, ablation_name: str) -> int:
     """Control steps before an episode is truncated: the task's horizon, twice that from home."""
     horizon = task(task_name).horizon
     return HOME_HORIZON_FACTOR * horizon if ablation(ablation_name).start == "home" else horizon
@@ -78,7 +77,7 @@ class CipEnv(gym.Env):
     # render_fps: one frame a control step
     metadata: ClassVar[dict] = {"render_modes": ["rgb_array"], "render_fps": WorldConfig.control_hz}
 
-    def __init__(self, task_name: str, ablation_name: str, start_mode: StartMode = "teleport",
+    def __init__(self, task_name: str | Task, ablation_name: str, start_mode: StartMode = "teleport",
                  reward_config: RewardConfig | None = None, learn_initiation: bool = True,
                  robot: str = "panda", ucb_c: float = 1.0, action_frame: ActionFrame = TRAINING_FRAME,
                  render_mode: str | None = None) -> None:
@@ -110,7 +109,7 @@ class CipEnv(gym.Env):
     # ---- scene -----------------------------------------------------------------------------------
     def _bind_scene(self) -> None:
         self.scene_object, self.part = self.world.scene.part(self.task.part)
-        self.phase = PolicyPhase(self.loop, self.part.name, self.task.success_fraction, self.failure,
+        self.phase = PolicyPhase(self.loop, self.part.name, self.task.success_test, self.failure,
                                  self.reading)
 
     def _handle_link(self) -> Link:
@@ -145,15 +144,15 @@ class CipEnv(gym.Env):
             raise NoReachableGrasp(f"no reachable grasp in {SCENE_DRAWS} scenes of '{self.task.domain}'")
         self.phase.reset()
         self._phi = self._potential()
-        self._fraction = self.fraction()
+        self._progress = progress(self.task.success_test, self.fraction())
         return self._observe(), {"scene_seed": scene_seed, "grasp": None if self.grasp is None else self.grasp.index}
 
     def _reset_scene(self, scene_seed: int) -> None:
         self.world.reset(seed=scene_seed)
         self._bind_scene()
-        for name in self.task.preset_open:
+        for name, fraction in self.task.setup:
             _, part = self.world.scene.part(name)
-            self.world.set_object_joint(name, part.closed + PRESET_FRACTION * (part.open - part.closed))
+            self.world.set_object_joint(name, part.closed + fraction * (part.open - part.closed))
         self.loop.reset()
         self.grasp = None
         if self.ablation.start == "grasp":
@@ -184,8 +183,9 @@ class CipEnv(gym.Env):
     def step(self, action: np.ndarray) -> tuple[np.ndarray, float, bool, bool, dict]:
         verdict, fraction, held = self.phase.step(action)
         phi = self._potential(held)
-        r = reward(self.reward_config, self._fraction, fraction, self._phi, phi, verdict.success)
-        self._phi, self._fraction = phi, fraction
+        now = progress(self.task.success_test, fraction)
+        r = reward(self.reward_config, self._progress, now, self._phi, phi, verdict.success)
+        self._phi, self._progress = phi, now
         terminated = verdict.done and verdict.reason is not Reason.TIMEOUT
         truncated = verdict.reason is Reason.TIMEOUT
         if verdict.done and self.ablation.ucb and self.grasp is not None:

@@ -1,4 +1,6 @@
 """Scripted experts for demonstrations (never the policy): they read the part's articulation model.
+They drive the part towards the definition's target (:attr:`SkillDefinition.target`): the open or the
+closed end, or the middle of β's band.
 
 Why privileged: a demonstration only has to be good, not deployable. Holding a grasp, the expert pulls
 with the scripted skill's :class:`~cip_tamp.cip.scripted.HandleFollower`: the articulation model says
@@ -59,7 +61,7 @@ class ArticulationExpert:
         self.waypoints.append(grasp.X_WG)
 
     def _hold(self) -> None:
-        self.follower.start(self.env.world, self.env.part.name)
+        self.follower.start(self.env.world, self.env.part.name, self.env.task.target)
         self.holding = True
 
     def __call__(self, observation: np.ndarray | None = None) -> np.ndarray:

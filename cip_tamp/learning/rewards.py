@@ -1,6 +1,9 @@
 """Reward: progress of the object's joint, potential-based shaping, and a success bonus.
 
-r = w_p (f′ − f) + [γ Φ(s′) − Φ(s)] + b·1[β],  Φ(s) = −w_d ‖p_TCP − p_handle‖ + w_g·1[grasp held].
+r = w_p (g(f′) − g(f)) + [γ Φ(s′) − Φ(s)] + b·1[β],  Φ(s) = −w_d ‖p_TCP − p_handle‖ + w_g·1[grasp held].
+
+g is signed progress towards β's band (:func:`progress`): f itself for an opening skill, −f for a closing
+one, minus the distance to the band for one that reaches a band.
 
 Why potential-based (Ng et al. 1999): the shaping term guides an arm that starts at home (e2e) to the
 handle and keeps it holding on, without changing which policies are optimal among those that end an
@@ -18,6 +21,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+from cip_tamp.scene.conditions import JointFraction
 from cip_tamp.schema import require
 
 
@@ -41,8 +45,17 @@ def potential(config: RewardConfig, handle_distance: float, held: bool) -> float
     return -config.reach * handle_distance + config.grasp * float(held)
 
 
+def progress(success: JointFraction, fraction: float) -> float:
+    """g(f): grows as the joint's fraction of travel ``fraction`` nears β's band ``success``."""
+    if success.at_most is None:
+        return fraction
+    if success.at_least is None:
+        return -fraction
+    return -max(success.at_least - fraction, 0.0, fraction - success.at_most)
+
+
 def reward(config: RewardConfig, fraction: float, next_fraction: float, phi: float, next_phi: float,
            success: bool) -> float:
-    """One step's reward from the fractions of travel and potentials before and after it."""
+    """One step's reward from the progress g (:func:`progress`) and potentials before and after it."""
     shaping = config.gamma * next_phi - phi
     return config.progress * (next_fraction - fraction) + shaping + config.success_bonus * float(success)

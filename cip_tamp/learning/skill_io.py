@@ -1,7 +1,8 @@
 """A trained policy as a library skill (``skill.yaml`` + ``policy.safetensors`` + ``initiation.json``);
 the way back, binding the actor to a loaded skill, is the skill's own (:mod:`cip_tamp.cip.mlp_policy`).
 
-Why the env description goes into ``components``: the executor must build exactly the observation the
+The PDDL and β come from the skill's definition (``domains/<d>/skills.yaml``), β as its predicate's
+joint test. Why the env description goes into ``components``: the executor must build exactly the observation the
 policy was trained on and judge β with the same threshold; both are read from the skill, not from code.
 """
 
@@ -21,16 +22,17 @@ from cip_tamp.world import WorldConfig
 def skill_spec(task: Task, ablation: str, hidden: tuple[int, ...], training: dict,
                reading: ActionConfig) -> SkillSpec:
     return spec_from_dict({
-        "name": task.skill, "version": 1, "object_type": task.object_type,
-        "description": f"{task.skill} learned with TD3 ({ablation}) on the '{task.domain}' domain",
-        "pddl": {"parameters": {"o": task.object_type}, "precondition": list(task.precondition),
-                 "add": ["(open ?o)"], "delete": ["(closed ?o)"]},
-        "success": {"object": "o", "joint": {"at_least": task.success_fraction}},
+        "name": task.name, "version": 1, "object_type": task.object_type,
+        "description": f"{task.name} learned with TD3 ({ablation}) on the '{task.domain}' domain",
+        "pddl": {"parameters": dict(task.parameters), "precondition": list(task.precondition),
+                 "add": list(task.add), "delete": list(task.delete)},
+        "success": {"object": task.object, "joint": {k: v for k, v in to_dict(task.success_test).items()
+                                                           if v is not None}},
         "observation": {"dim": len(OBSERVATION_NAMES), "names": list(OBSERVATION_NAMES)},
         "action": {"dim": len(ACTION_NAMES), "names": list(ACTION_NAMES), "config": to_dict(reading)},
         "components": {
             "policy": {"kind": "mlp", "hidden": list(hidden), "activation": "relu", "output": "tanh"},
-            "environment": {"task": task.name, "domain": task.domain, "part": task.part, "control_hz": WorldConfig.control_hz,
+            "environment": {"task": task.task, "domain": task.domain, "part": task.part, "control_hz": WorldConfig.control_hz,
                             "horizon": task.horizon, "ablation": ablation},
             "initiation": {"kind": "grasp_initiation_set", "candidates": "handle frame, roll x tilt"},
             "training": training,

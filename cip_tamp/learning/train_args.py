@@ -12,7 +12,7 @@ from dataclasses import dataclass, field
 from cip_tamp.action_config import TRAINING_FRAME, ActionFrame
 from cip_tamp.learning.head import StartMode
 from cip_tamp.learning.rewards import RewardConfig
-from cip_tamp.learning.tasks import ablation, task
+from cip_tamp.learning.tasks import Task, ablation, resolve_task
 from cip_tamp.learning.td3 import TD3Config
 from cip_tamp.schema import option_name, require
 
@@ -21,7 +21,10 @@ from cip_tamp.schema import option_name, require
 class TrainArgs:
     """One training run (the fields are the ``cip-tamp train`` options)."""
 
-    task: str = "door"  # door, drawer, slide, lever, open_door, open_drawer
+    task: str = "door"  # a shipped definition's task name: door, drawer, slide, lever, open_door, open_drawer, ...
+    domain: str = ""  # with --skill: the domain whose skills.yaml defines the skill
+    skill: str = ""  # train this defined skill of --domain (instead of --task)
+    definitions: str = ""  # with --skill: a skill definitions file (default: the domain's skills.yaml)
     ablation: str = "cip_bc"  # e2e, head, safety, mv, cip, cip_bc, e2e_bc
     episodes: int = 50  # training episodes (demonstrations not counted)
     seed: int = 0
@@ -51,13 +54,17 @@ class TrainArgs:
     td3: TD3Config = field(default_factory=TD3Config)
 
     def __post_init__(self) -> None:
-        task(self.task), ablation(self.ablation)
+        self.definition(), ablation(self.ablation)
         for name in ("episodes", "eval_every", "eval_episodes", "checkpoint_every", "batch_size", "threads"):
             require(getattr(self, name) >= 1, name, "expected at least 1")
         require(self.demos >= -1, "demos", "expected -1 (the ablation's count) or a count")
         require(self.ucb_c >= 0.0, "ucb_c", "expected a non-negative exploration weight")
         require(self.eval_every % self.checkpoint_every == 0, "eval_every",
                 f"expected a multiple of {option_name('checkpoint_every')} ({self.checkpoint_every})")
+
+    def definition(self) -> Task:
+        """The skill to train: ``--task``, or ``--skill`` of ``--domain`` (checked: a bad one trains nothing)."""
+        return resolve_task(self.task, self.domain, self.skill, self.definitions)
 
     @property
     def reward(self) -> RewardConfig:

@@ -37,7 +37,7 @@ from cip_tamp.learning.rollout import episode_seed, evaluate, run_episode
 from cip_tamp.learning.run_lock import RunFolderLock
 from cip_tamp.learning.run_record import RUN_JSON, refuse_other_options
 from cip_tamp.learning.skill_io import save_trained_skill
-from cip_tamp.learning.tasks import ablation, task
+from cip_tamp.learning.tasks import ablation
 from cip_tamp.learning.td3 import TD3
 from cip_tamp.learning.train_args import TrainArgs
 from cip_tamp.schema import to_dict
@@ -81,13 +81,13 @@ class Trainer:
 
     def __init__(self, args: TrainArgs) -> None:
         self.args, self.out = args, Path(args.out)
-        self.task, self.ablation = task(args.task), ablation(args.ablation)
+        self.task, self.ablation = args.definition(), ablation(args.ablation)
         torch.set_num_threads(args.threads)
         torch.manual_seed(args.seed)
         obs_dim, act_dim = len(OBSERVATION_NAMES), ACTION_DIM
         self.agent = TD3(obs_dim, act_dim, args.td3)
         self.buffer = ReplayBuffer(obs_dim, act_dim, args.buffer_size)
-        self.demos_wanted = self.ablation.demos if args.demos < 0 else args.demos
+        self.demos_wanted = (self.task.demos if self.ablation.demos else 0) if args.demos < 0 else args.demos
         self.demo = ReplayBuffer(obs_dim, act_dim, max(1, 10 * self.task.horizon * self.demos_wanted))
         self.writer = self._nstep_writer(self.buffer)
         self.rng = np.random.default_rng(args.seed)
@@ -138,7 +138,7 @@ class Trainer:
         if self.env is not None:
             self.state.initiation = self.env.initiation.to_dict()
             self.env.close()
-        self.env = CipEnv(self.args.task, self.args.ablation, start_mode=self.args.train_start,
+        self.env = CipEnv(self.task, self.args.ablation, start_mode=self.args.train_start,
                           reward_config=self.args.reward, ucb_c=self.args.ucb_c,
                           action_frame=self.args.action_frame)
         if self.state.initiation:
@@ -230,13 +230,13 @@ class Trainer:
         self.out.mkdir(parents=True, exist_ok=True)
         write_bytes(self.out / RUN_JSON, json.dumps(to_dict(args), indent=1).encode())
         t0 = time.perf_counter()
-        self._say(f"building the {args.task} environment ({args.ablation})")
+        self._say(f"building the {self.task.task} environment ({args.ablation})")
         if self.state.episode == 0 and self.state.demos < self.demos_wanted and not self.state.episodes:
             self._collect_demos()
         self._fresh_env()
         self._say_training()
         bar = tqdm(total=args.episodes, initial=self.state.episode, disable=not args.progress,
-                   desc=f"{args.task}-{args.ablation}-{args.seed}", unit="ep")
+                   desc=f"{self.task.task}-{args.ablation}-{args.seed}", unit="ep")
         while self.state.episode < args.episodes:
             row = run_episode(self.env, self._act, episode_seed(args.seed, self.state.episode), on_step=self._on_step)
             self.writer.end_episode()
