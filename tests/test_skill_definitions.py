@@ -18,9 +18,12 @@ from cip_tamp.errors import ConfigError
 from cip_tamp.learning import CipEnv
 from cip_tamp.learning.experts import ArticulationExpert
 from cip_tamp.learning.rewards import progress
+from cip_tamp.learning.run_record import option_differences
 from cip_tamp.learning.tasks import TASKS, resolve_task
+from cip_tamp.learning.train_args import TrainArgs
 from cip_tamp.scene.conditions import JointFraction
 from cip_tamp.scene.skill_definitions import load_definitions
+from cip_tamp.schema import to_dict
 
 torch.set_num_threads(1)
 ROOT = Path(__file__).resolve().parents[1]
@@ -136,5 +139,12 @@ def test_train_any_defined_skill_writes_the_definitions_pddl_and_beta(tmp_path):
     assert skill["name"] == "close_drawer"
     assert skill["pddl"]["add"] == ["(closed ?o)"] and skill["pddl"]["delete"] == ["(open ?o)"]
     assert skill["pddl"]["precondition"][0] == "(not (closed ?o))"
-    assert skill["success"] == {"object": "o", "joint": {"at_most": 0.05}}
+    assert skill["success"] == {"object": "o", "joint": {"at_least": None, "at_most": 0.05}}
     assert np.isclose(float(skill["components"]["training"]["demonstrations"]), 2)
+
+
+def test_a_run_from_before_skill_definitions_resumes_with_its_task():
+    """Its ``run.json`` has no --domain/--skill/--definitions: it named the skill by --task alone."""
+    old = {k: v for k, v in to_dict(TrainArgs(task="slide")).items() if k not in ("domain", "skill", "definitions")}
+    assert option_differences(old, to_dict(TrainArgs(task="slide"))) == []
+    assert option_differences(old, to_dict(TrainArgs(domain="kitchen", skill="close_drawer")))

@@ -52,7 +52,7 @@ from cip_tamp.learning.grasps import (
 from cip_tamp.learning.head import StartMode, move_to_grasp
 from cip_tamp.learning.rewards import RewardConfig, potential, progress, reward
 from cip_tamp.learning.tasks import ABLATIONS, TASKS, Task, ablation, task
-from cip_tamp.motion import PlanningScene, load_profile
+from cip_tamp.motion import MotionPlanningError, PlanningScene, load_profile
 from cip_tamp.scene import Link
 from cip_tamp.world import World, WorldConfig
 from cip_tamp.world.recorder import overview_camera
@@ -175,7 +175,10 @@ class CipEnv(gym.Env):
             choose, lambda i: start_grasp(ps, self.profile, X_WH, allowed, self.ablation.ranked_ik, i,
                                           self.task.grasp_pitches),
             len(self.initiation.grasps))
-        move_to_grasp(self.loop, self.start_mode, ps, self.profile, self.grasp, allowed, scene_seed)
+        try:
+            move_to_grasp(self.loop, self.start_mode, ps, self.profile, self.grasp, allowed, scene_seed)
+        except MotionPlanningError as err:  # e.g. no head past an open drawer: this scene is outside I too
+            raise NoReachableGrasp(f"no head to grasp {self.grasp.index}: {err}") from err
         for _ in range(GRASP_CLOSE_STEPS):
             self.loop.step(close_action())
         self.loop.safety.counters = SafetyCounters()  # count the policy's interventions only

@@ -34,6 +34,7 @@ BEFORE_OPTION = {
     "td3_short_step": 0,  # no second, shorter transition
     "td3_critic_layer_norm": False,
     "td3_deployed_actor": "online",  # the last online actor was evaluated and saved
+    "domain": "", "skill": "", "definitions": "",  # the skill was named by --task alone
 }
 NOT_RECORDED = "not recorded"  # an option missing from run.json without a known earlier value
 

@@ -26,8 +26,7 @@ def skill_spec(task: Task, ablation: str, hidden: tuple[int, ...], training: dic
         "description": f"{task.name} learned with TD3 ({ablation}) on the '{task.domain}' domain",
         "pddl": {"parameters": dict(task.parameters), "precondition": list(task.precondition),
                  "add": list(task.add), "delete": list(task.delete)},
-        "success": {"object": task.object, "joint": {k: v for k, v in to_dict(task.success_test).items()
-                                                           if v is not None}},
+        "success": {"object": task.object, "joint": to_dict(task.success_test)},
         "observation": {"dim": len(OBSERVATION_NAMES), "names": list(OBSERVATION_NAMES)},
         "action": {"dim": len(ACTION_NAMES), "names": list(ACTION_NAMES), "config": to_dict(reading)},
         "components": {
