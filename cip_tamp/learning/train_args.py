@@ -24,7 +24,7 @@ class TrainArgs:
     task: str = "door"  # a shipped definition's task name: door, drawer, slide, lever, open_door, open_drawer, ...
     domain: str = ""  # with --skill: the domain whose skills.yaml defines the skill
     skill: str = ""  # train this defined skill of --domain (instead of --task)
-    definitions: str = ""  # with --skill: a skill definitions file (default: the domain's skills.yaml)
+    definitions: str = ""  # with --skill: a skill definitions file to read instead of the domain's skills.yaml
     ablation: str = "cip_bc"  # e2e, head, safety, mv, cip, cip_bc, e2e_bc
     episodes: int = 50  # training episodes (demonstrations not counted)
     seed: int = 0
