@@ -4,6 +4,7 @@ closing definition's reward, expert and skill file go towards its β."""
 
 from __future__ import annotations
 
+import dataclasses
 import os
 import subprocess
 import sys
@@ -19,7 +20,7 @@ from cip_tamp.learning import CipEnv
 from cip_tamp.learning.experts import ArticulationExpert
 from cip_tamp.learning.rewards import progress
 from cip_tamp.learning.run_record import option_differences
-from cip_tamp.learning.tasks import TASKS, resolve_task
+from cip_tamp.learning.tasks import TASKS, by_task, resolve_task
 from cip_tamp.learning.train_args import TrainArgs
 from cip_tamp.scene.conditions import JointFraction
 from cip_tamp.scene.skill_definitions import load_definitions
@@ -148,3 +149,10 @@ def test_a_run_from_before_skill_definitions_resumes_with_its_task():
     old = {k: v for k, v in to_dict(TrainArgs(task="slide")).items() if k not in ("domain", "skill", "definitions")}
     assert option_differences(old, to_dict(TrainArgs(task="slide"))) == []
     assert option_differences(old, to_dict(TrainArgs(domain="kitchen", skill="close_drawer")))
+
+
+def test_two_definitions_with_one_task_name_are_refused():
+    kitchen = load_definitions("kitchen")
+    twin = dataclasses.replace(kitchen["close_door"], task="close_drawer")
+    with pytest.raises(ConfigError, match="field 'task': 'close_drawer' is also the task of close_drawer"):
+        by_task([kitchen["close_drawer"], twin])

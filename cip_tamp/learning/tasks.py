@@ -11,11 +11,12 @@ they are the method, not domain knowledge. Tasks are named by a definition's ``t
 
 from __future__ import annotations
 
+from collections.abc import Iterable
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Literal
 
-from cip_tamp.errors import UnknownNameError
+from cip_tamp.errors import ConfigError, UnknownNameError
 from cip_tamp.scene.planning_domain import load_planning_domain
 from cip_tamp.scene.skill_definitions import SkillDefinition, load_definitions, shipped_definitions
 from cip_tamp.schema import require
@@ -53,7 +54,18 @@ class Ablation:
                 "IK ranking and UCB need a grasp start")
 
 
-TASKS: dict[str, Task] = {d.task: d for d in shipped_definitions()}  # the shipped domains' definitions
+def by_task(definitions: Iterable[Task]) -> dict[str, Task]:
+    """Definitions by their task name, which must be unique: it is the env id and ``--task``."""
+    named: dict[str, Task] = {}
+    for d in definitions:
+        if d.task in named:
+            raise ConfigError(f"{d.source} ({d.name})", "task", f"'{d.task}' is also the task of "
+                                                             f"{named[d.task].name} in {named[d.task].source}")
+        named[d.task] = d
+    return named
+
+
+TASKS: dict[str, Task] = by_task(shipped_definitions())  # the shipped domains' definitions
 
 ABLATIONS: dict[str, Ablation] = {a.name: a for a in (
     Ablation("e2e", "home"),
