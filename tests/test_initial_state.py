@@ -123,14 +123,17 @@ def test_a_domain_of_the_users_own_starts_in_its_initial_state(capsys, tmp_path,
 
 def test_training_episodes_start_in_the_scenes_initial_state_unless_the_task_presets_the_part(tmp_path, monkeypatch):
     """The env resets the world from the domain's scene file: its ``initial`` applies to every episode
-    (the lever starts 0.3 of the way); a task's ``preset_open`` part is set open over it (the door)."""
-    from cip_tamp.learning.envs import PRESET_FRACTION, CipEnv
+    (the lever starts 0.3 of the way); a part the definition's ``setup`` names is put in its predicate's
+    band over it (the door, in the middle of ``open``)."""
+    from cip_tamp.learning.envs import CipEnv
+    from cip_tamp.learning.tasks import task
 
     data = own_data_folder(tmp_path, monkeypatch)
     for domain, initial in (("lever", "lever1: 0.3"), ("kitchen", "door1: 0.3")):
         with (data / "domains" / domain / "scene.yaml").open("a") as f:
             f.write(f"initial: {{{initial}}}\n")
-    for task_name, part, fraction in (("lever", "lever1", 0.3), ("open_drawer", "door1", PRESET_FRACTION)):
+    door_setup = dict(task("open_drawer").setup)["door1"]
+    for task_name, part, fraction in (("lever", "lever1", 0.3), ("open_drawer", "door1", door_setup)):
         env = CipEnv(task_name, "e2e")
         try:
             env.reset(seed=1)
