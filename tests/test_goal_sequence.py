@@ -125,3 +125,43 @@ def test_each_goal_reports_only_the_contacts_of_its_own_run():
         second = executor.run("(closed drawer1)", parse_goal("(closed drawer1)"))
     assert first.success and second.success
     assert first.unexpected_contacts == second.unexpected_contacts == ["transit: panda_hand touched cabinet1/door"]
+
+
+def _scripted_closer(name: str, object_type: str, parameters: dict, precondition: list, delete: list):
+    """A user's closing skill, scripted: π follows the handle towards closed; β is the domain's ``closed``."""
+    from cip_tamp.action_config import ACTION_NAMES, ActionConfig
+    from cip_tamp.cip import spec_from_dict
+    from cip_tamp.cip.observation import OBSERVATION_NAMES
+    from cip_tamp.cip.scripted import HandleFollower, ScriptedSkill
+    from cip_tamp.schema import to_dict
+
+    reading = ActionConfig(frame="world")
+    spec = spec_from_dict({
+        "name": name, "version": 1, "object_type": object_type, "description": "closes by following the handle",
+        "pddl": {"parameters": parameters, "precondition": precondition, "add": ["(closed ?o)"], "delete": delete},
+        "success": {"object": "o", "joint": {"at_most": 0.05}},
+        "observation": {"dim": len(OBSERVATION_NAMES), "names": list(OBSERVATION_NAMES)},
+        "action": {"dim": len(ACTION_NAMES), "names": list(ACTION_NAMES), "config": to_dict(reading)},
+        "components": {"policy": {"kind": "scripted", "class": "HandleFollower"}}})
+    return ScriptedSkill(spec, HandleFollower(reading=reading, towards=0.0))
+
+
+@pytest.mark.slow
+def test_a_drawer_opened_by_one_goal_is_closed_by_the_next(tmp_path):
+    """Open, then close again in one world: the executor runs a closing skill (β a band at the closed end,
+    π's follow-through past it towards closed), and re-grounding after the open drawer makes the kitchen's
+    ``obstructs`` true, which the closing skill's effect deletes."""
+    from cip_tamp.tamp.goals import Goal
+    from cip_tamp.tamp.session import RunRequest, execute_goal
+
+    library = SkillLibrary.load(_library(tmp_path, "open_door", "open_drawer"))
+    library.register(_scripted_closer("close_drawer_scripted", "drawer", {"o": "drawer", "d": "door"},
+                                      ["(not (closed ?o))"], ["(open ?o)", "(obstructs ?o ?d)"]))
+    first, second = (Goal(text, parse_goal(text)) for text in ("(open drawer1)", "(closed drawer1)"))
+    request = RunRequest("kitchen", first.text, first.formula, seed=0, out=tmp_path / "run", later_goals=(second,))
+    report = execute_goal(request, library=library)
+    assert report.success, report.failure
+    plans = [goal.plan for goal in report.goals]
+    assert plans == [["open_door door1", "open_drawer drawer1"], ["close_drawer_scripted drawer1 door1"]]
+    closing = report.goals[1].steps[0].attempts[-1]
+    assert closing.reason == "success" and closing.opened_fraction <= 0.05

@@ -219,3 +219,15 @@ def test_two_cabinets_side_by_side_relate_only_their_own_parts(kitchen):
     view = SceneView(both, both.sample_scene(0), {"door1": DOOR_OPEN, "door2": DOOR_OPEN, "drawer1": 0.25})
     related = {f for f in ground(domain, view).facts if f[0] == "obstructs"}
     assert related == {("obstructs", "drawer1", "door1")}
+
+
+def test_a_band_tightened_by_the_release_margin_moves_each_bound_inwards():
+    from cip_tamp.scene.conditions import JointFraction
+
+    def bounds(test: JointFraction) -> tuple:
+        return test.at_least, test.at_most
+
+    assert bounds(JointFraction(at_least=0.8).tightened(0.06)) == (pytest.approx(0.86), None)  # further open
+    assert bounds(JointFraction(at_most=0.05).tightened(0.06)) == (None, 0.0)  # closed: to the end
+    assert bounds(JointFraction(0.2, 0.6).tightened(0.06)) == (pytest.approx(0.26), pytest.approx(0.54))
+    assert bounds(JointFraction(0.4, 0.45).tightened(0.06)) == (pytest.approx(0.425),) * 2  # too narrow: middle

@@ -20,7 +20,7 @@ from cip_tamp.learning import CipEnv
 from cip_tamp.learning.experts import ArticulationExpert
 from cip_tamp.learning.rewards import progress
 from cip_tamp.learning.run_record import option_differences
-from cip_tamp.learning.tasks import TASKS, by_task, resolve_task
+from cip_tamp.learning.tasks import TASKS, by_task, resolve_task, task
 from cip_tamp.learning.train_args import TrainArgs
 from cip_tamp.scene.conditions import JointFraction
 from cip_tamp.scene.skill_definitions import load_definitions
@@ -138,7 +138,9 @@ def test_train_any_defined_skill_writes_the_definitions_pddl_and_beta(tmp_path):
     assert done.returncode == 0, done.stderr
     skill = yaml.safe_load((out / "skill" / "skill.yaml").read_text())
     assert skill["name"] == "close_drawer"
-    assert skill["pddl"]["add"] == ["(closed ?o)"] and skill["pddl"]["delete"] == ["(open ?o)"]
+    definition = task("close_drawer")
+    assert skill["pddl"]["add"] == ["(closed ?o)"] and skill["pddl"]["delete"] == list(definition.delete)
+    assert skill["pddl"]["parameters"] == definition.parameters
     assert skill["pddl"]["precondition"][0] == "(not (closed ?o))"
     assert skill["success"] == {"object": "o", "joint": {"at_least": None, "at_most": 0.05}}
     assert np.isclose(float(skill["components"]["training"]["demonstrations"]), 2)

@@ -8,8 +8,8 @@ scripted (a push), registered through ``SkillLibrary.register``.
 
 - ``spec``: the symbolic description (:class:`~cip_tamp.cip.spec.SkillSpec`). The planner reads its
   ``name`` and PDDL action; the executor reads ``success.object`` (the part π acts on),
-  ``success.fraction`` (β: the part's fraction of joint travel, 0 closed to 1 open, at which π has
-  succeeded) and ``action.config`` (how π's action vectors are read: scales, stiffness floor, frame).
+  ``success.joint`` (β: the band of the part's fraction of joint travel, 0 closed to 1 open, in which
+  π has succeeded) and ``action.config`` (how π's action vectors are read: scales, stiffness floor, frame).
 - ``policy`` (π): observation vector → action vector, both in ``spec``'s order. ``None`` means the
   skill's weights are on disk but no network has been bound to them yet
   (:func:`~cip_tamp.cip.runnable.runnable` builds it from ``spec.components["policy"]`` and the state

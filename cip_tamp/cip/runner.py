@@ -97,13 +97,13 @@ def run_policy(phase: PolicyPhase, policy: Policy) -> tuple[PolicyStep, int]:
             return result, steps
 
 
-def follow_through(phase: PolicyPhase, policy: Policy, until: float, max_steps: int) -> int:
-    """After β, π acts on until the part is ``until`` open (a fraction of travel) or ``max_steps`` pass
-    (B still ends it should the part fall back below β and fail a test); returns the steps taken. Why:
-    releasing the handle and backing off can move the part back, and a part stopped right at β then no
-    longer satisfies the effect π had just made true."""
+def follow_through(phase: PolicyPhase, policy: Policy, until: JointFraction, max_steps: int) -> int:
+    """After β, π acts on until the part's fraction of travel passes ``until`` (β tightened by a margin)
+    or ``max_steps`` pass (B still ends it should the part fall back out of β and fail a test); returns
+    the steps taken. Why: releasing the handle and backing off can move the part back, and a part stopped
+    right at β then no longer satisfies the effect π had just made true."""
     for steps in range(max_steps):
-        if phase.fraction() >= until:
+        if until(phase.fraction()):
             return steps
         result = phase.step(policy(policy_observation(phase.loop.world, phase.part)))
         if result.verdict.done and not result.verdict.success:

@@ -29,14 +29,16 @@ class HandleFollower:
     :meth:`start` binds it to one part of one world before each execution."""
 
     def __init__(self, lead: float = 0.04, stiffness: tuple[float, float] = (250.0, 150.0),
-                 reading: ActionConfig = WORLD_READING) -> None:
-        self.lead, self.stiffness, self.reading = lead, stiffness, reading
+                 reading: ActionConfig = WORLD_READING, towards: float | None = None) -> None:
+        self.lead, self.stiffness, self.reading, self.target = lead, stiffness, reading, towards
         self.world: World | None = None
 
     def start(self, world: World, part: str, towards: float | None = None) -> None:
         """Bind to ``part`` with the hand already holding its handle: the grasp offset is kept from here.
-        ``towards``: the fraction of travel to drive the joint to (0 closed, 1 open); default: open."""
-        self.world, self.part, self.towards = world, part, towards
+        ``towards``: the fraction of travel to drive the joint to (0 closed, 1 open); default: the one given
+        at construction, else open (a scripted closing skill is ``HandleFollower(towards=0.0)``)."""
+        self.world, self.part = world, part
+        self.towards = towards if towards is not None else self.target
         self.object, self.part_spec = world.scene.part(part)
         X_WH, X_WT = self.handle_pose(), world.proprioception().X_WT
         self.X_HT = X_WH.inverse() * X_WT

@@ -90,11 +90,6 @@ class SuccessTest:
     object: str
     joint: JointFraction
 
-    @property
-    def fraction(self) -> float:
-        """The fraction of travel π has to reach: ``at_least``, or fully open (1) if only ``at_most`` is given."""
-        return self.joint.at_least or 1.0
-
 
 @dataclass(frozen=True)
 class Space:

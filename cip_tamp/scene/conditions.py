@@ -33,6 +33,15 @@ class JointFraction:
         low = self.at_least is None or fraction >= self.at_least
         return low and (self.at_most is None or fraction <= self.at_most)
 
+    def tightened(self, margin: float) -> JointFraction:
+        """The band moved inwards by ``margin`` at each bound it has (kept within [0, 1]); a band too narrow
+        for that becomes its middle. Why: a part stopped right at a bound falls back out when released."""
+        low = None if self.at_least is None else min(1.0, self.at_least + margin)
+        high = None if self.at_most is None else max(0.0, self.at_most - margin)
+        if low is not None and high is not None and low > high:
+            low = high = 0.5 * (self.at_least + self.at_most)
+        return JointFraction(low, high)
+
     def __str__(self) -> str:
         parts = ([f">= {self.at_least:g}"] if self.at_least is not None else []) + (
             [f"<= {self.at_most:g}"] if self.at_most is not None else [])

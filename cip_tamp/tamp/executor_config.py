@@ -17,7 +17,7 @@ class ExecutorConfig:
     max_replans: int = 1
     close_steps: int = GRASP_CLOSE_STEPS  # control steps holding still while Γ closes on the handle
     policy_timeout_steps: int = 300  # B's time-out for π (15 s at 20 Hz)
-    # Past β, π goes on until the part is this much further open (fraction of travel), for at most
+    # Past β, π goes on until the part is this much further into β (fraction of travel), for at most
     # follow_through_steps: releasing and backing off moved kitchen parts back by up to 0.08.
     release_margin: float = 0.06
     follow_through_steps: int = 15

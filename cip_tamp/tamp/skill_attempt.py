@@ -35,8 +35,8 @@ def grasp_and_run(loop: ControlLoop, skill: CIP, part: str, config: ExecutorConf
     loop.world.activity.phase = Phase.GRASP.value  # a recording's caption
     for _ in range(config.close_steps):
         loop.step(close_action())
-    success_fraction = skill.spec.success.fraction
-    phase = PolicyPhase(loop, part, success_fraction,
+    beta = skill.spec.success.joint
+    phase = PolicyPhase(loop, part, beta,
                         FailureConfig(timeout_steps=config.policy_timeout_steps), skill.spec.action.config)
     if not phase.held():
         attempt.reason, attempt.detail = Failure.GRASP_FAILED, "the fingers did not close on the handle"
@@ -45,8 +45,7 @@ def grasp_and_run(loop: ControlLoop, skill: CIP, part: str, config: ExecutorConf
         result, attempt.policy_steps = run_policy(phase, skill.policy)
         attempt.success = result.verdict.success
         if attempt.success:
-            attempt.policy_steps += follow_through(phase, skill.policy,
-                                                   min(1.0, success_fraction + config.release_margin),
+            attempt.policy_steps += follow_through(phase, skill.policy, beta.tightened(config.release_margin),
                                                    config.follow_through_steps)
         attempt.reason, attempt.detail = result.verdict.reason, result.verdict.detail
         attempt.opened_fraction = phase.fraction()

@@ -34,9 +34,11 @@ close_drawer:
   part: drawer1
   direction: close
   success: closed
+  # ?d: the door an open drawer obstructs (predicates.yaml's sweep); closing the drawer frees it.
+  parameters: {o: drawer, d: door}
   precondition: ["(not (closed ?o))", "(forall (?b - door) (imply (blocks ?b ?o) (open ?b)))"]
   add: ["(closed ?o)"]
-  delete: ["(open ?o)"]
+  delete: ["(open ?o)", "(obstructs ?o ?d)"]
   horizon: 100
   grasp_pitches: [0.0, 0.3]
   demos: 10
@@ -47,7 +49,7 @@ close_door:
   part: door1
   direction: close
   success: closed
-  precondition: ["(not (closed ?o))"]
+  precondition: ["(not (closed ?o))", "(forall (?x - drawer) (not (obstructs ?x ?o)))"]
   add: ["(closed ?o)"]
   delete: ["(open ?o)"]
   horizon: 100
