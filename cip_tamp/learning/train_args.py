@@ -39,7 +39,7 @@ class TrainArgs:
     pretrain_updates: int = 1000  # critic + plain-BC updates on the demonstrations before the first episode
     bc_warmup_steps: int = 500  # env steps with plain BC (no RL term, no Q-filter) while the critic learns
     demo_noise: float = 0.1  # σ of the noise executed on top of the expert's action (the clean one is cloned)
-    demos: int = -1  # expert demonstrations to collect (-1: the ablation's own count, 10 for *_bc)
+    demos: int = -1  # expert demonstrations to collect (-1: the definition's count for the *_bc ablations)
     demo_tries: int = 30  # expert episodes tried at most per 10 demonstrations wanted
     exploration_noise: float = 0.1
     ucb_c: float = 1.0  # exploration weight c of the UCB over start grasps (cip, cip_bc)
