@@ -8,10 +8,14 @@ from __future__ import annotations
 
 import argparse
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from cip_tamp.errors import CipTampError
 from cip_tamp.pddl import Formula
 from cip_tamp.tamp.goals import Goal, GoalError, parse_goal, read_problem_file
+
+if TYPE_CHECKING:  # the planner is imported only once a goal has parsed
+    from cip_tamp.tamp.planner import Plan
 
 
 def add_goal_arguments(parser: argparse.ArgumentParser, required: bool = True) -> None:
@@ -52,27 +56,30 @@ def resolve_goal(args: argparse.Namespace) -> tuple[str, str, Formula]:
     return domain_name, goals[0].text, goals[0].formula
 
 
-def check_goal(domain_name: str, goal: Formula, skills: Path | None, seed: int) -> None:
-    """Plan ``goal`` in the scene of ``seed`` as a reset world holds it, without a simulator: what a run would
-    refuse up front (an unknown or broken domain, a missing or tampered skill, a goal no skill reaches)
-    is refused here once, so ``evaluate`` never turns bad input into a failure per scene."""
+def plan_in_reset_scene(domain_name: str, goal: Formula, skills: Path | None, seed: int,
+                        profile: Path | None = None) -> Plan:
+    """Plan ``goal`` in the scene of ``seed`` as a reset world holds it, without a simulator (``plan``).
+    As a check it refuses what a run would refuse up front (an unknown or broken domain, a missing or
+    tampered skill, a goal no skill reaches), once, so ``evaluate`` never turns bad input into a failure
+    per scene."""
     from cip_tamp.scene.domain import load_domain
-    from cip_tamp.tamp import SkillLibrary, load_planning_domain, plan_task
+    from cip_tamp.tamp import SkillLibrary, load_planning_domain, load_task_profile, plan_task
     from cip_tamp.tamp.scene_view import SceneView
 
     scene_domain = load_domain(domain_name)
     world = SceneView(scene_domain, scene_domain.sample_scene(seed))
-    plan_task(load_planning_domain(domain_name), SkillLibrary.load(skills), world, goal)
+    return plan_task(load_planning_domain(domain_name), SkillLibrary.load(skills), world, goal,
+                     load_task_profile(profile))
 
 
 def check_goals(domain_name: str, goals: list[Goal], skills: Path | None, seed: int) -> None:
-    """:func:`check_goal` for each goal, each from the reset scene. Sound for a later goal too: every world
+    """:func:`plan_in_reset_scene` for each goal, each from the reset scene. Sound for a later goal too: every world
     a run gets to was reached from the reset scene by the registered skills, so a goal they cannot reach
     from there they cannot reach after goal 1 either. (The converse need not hold: a goal reachable from
     the reset scene may be out of reach after goal 1; the run then stops at it and names it.)"""
     for k, goal in enumerate(goals, 1):
         try:
-            check_goal(domain_name, goal.formula, skills, seed)
+            plan_in_reset_scene(domain_name, goal.formula, skills, seed)
         except CipTampError as err:
             raise _numbered(err, k, goal.text, len(goals)) from None
 

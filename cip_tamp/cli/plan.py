@@ -13,7 +13,7 @@ import sys
 from pathlib import Path
 
 from cip_tamp.cli.arg_types import non_negative_int
-from cip_tamp.cli.goal_args import add_goal_arguments, resolve_goal
+from cip_tamp.cli.goal_args import add_goal_arguments, plan_in_reset_scene, resolve_goal
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -26,15 +26,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 def run(args: argparse.Namespace) -> int:
     domain_name, _, goal = resolve_goal(args)
-    # Imported once the goal parses: a malformed goal is refused before the scene (pinocchio) loads.
-    from cip_tamp.scene.domain import load_domain
-    from cip_tamp.tamp import SkillLibrary, load_planning_domain, load_task_profile, plan_task
-    from cip_tamp.tamp.scene_view import SceneView
-
-    scene_domain = load_domain(domain_name)
-    world = SceneView(scene_domain, scene_domain.sample_scene(args.seed))
-    plan = plan_task(load_planning_domain(domain_name), SkillLibrary.load(args.skills), world, goal,
-                     load_task_profile(args.profile))
+    plan = plan_in_reset_scene(domain_name, goal, args.skills, args.seed, args.profile)
     steps = [str(step) for step in plan.steps]
     if args.json:
         print(json.dumps(steps))
