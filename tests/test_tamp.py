@@ -27,8 +27,9 @@ from cip_tamp.tamp import (
     plan_task,
     read_problem_file,
 )
-from cip_tamp.tamp.compile import TypeMismatchError, build_problem
+from cip_tamp.tamp.checks import TypeMismatchError
 from cip_tamp.tamp.grounding import GroundingError, holds
+from cip_tamp.tamp.pddl_task import write_task
 from cip_tamp.tamp.scene_view import SceneView
 
 DOOR_OPEN = math.radians(105)
@@ -119,8 +120,11 @@ def test_quantifiers_range_over_the_objects_of_every_subtype(kitchen_domain, var
 
 
 def test_build_problem_is_inspectable(kitchen_domain, library):
-    state = ground(kitchen_domain, world())
-    problem = build_problem(kitchen_domain, library, state, parse_goal("(open drawer1)"))
+    """The task the engines solve is plain PDDL text, which unified-planning (or a person) reads back."""
+    from unified_planning.io import PDDLReader
+
+    task = write_task(kitchen_domain, library, ground(kitchen_domain, world()), parse_goal("(open drawer1)"))
+    problem = PDDLReader().parse_problem_string(task.domain, task.problem)
     assert sorted(a.name for a in problem.actions) == ["open_door", "open_drawer"]
     assert {str(o) for o in problem.all_objects} == {"door1", "drawer1"}
 

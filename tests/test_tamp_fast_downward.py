@@ -116,10 +116,12 @@ def test_a_timeout_is_named_or_hands_over_and_leaves_no_files(tmp_path, skills, 
 ])
 def test_the_contradiction_check_agrees_with_unified_plannings_simplifier(kitchen, goal, false):
     """What the planner refused before any engine ran (UP's simplifier) is what it refuses now."""
+    from unified_planning.io import PDDLReader
     from unified_planning.shortcuts import And
 
-    from cip_tamp.tamp.compile import build_problem
+    from cip_tamp.tamp.pddl_task import write_task
 
-    problem = build_problem(kitchen, [], ground(kitchen, _kitchen()), parse_goal(goal))
+    task = write_task(kitchen, [], ground(kitchen, _kitchen()), parse_goal(goal))
+    problem = PDDLReader().parse_problem_string(task.domain, task.problem)
     assert problem.environment.simplifier.simplify(And(problem.goals)).is_false() is false
     assert contradicts_itself(parse_goal(goal)) is false

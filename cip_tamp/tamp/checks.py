@@ -1,6 +1,6 @@
 """Checks of skills and goals against the domain, before any engine sees them.
 
-Why apart from the translation (:mod:`cip_tamp.tamp.compile`) and the engines: they need no
+Why apart from the translation (:mod:`cip_tamp.tamp.pddl_task`) and the engines: they need no
 unified-planning, so ``cip-tamp plan`` checks its input without importing an engine stack, and every
 engine gets the same one-line errors ("unknown predicate 'opn'; known: ...", "'drawer1' is a drawer,
 but ?d of 'blocks' must be a door", "the goal contradicts itself").
