@@ -37,3 +37,16 @@ def resolve_resource(uri: str, base: Path | None = None) -> Path:
         return data_root() / uri.removeprefix("data://")
     path = Path(uri)
     return path if path.is_absolute() or base is None else base / path
+
+
+def user_skills_dir() -> Path:
+    """The user's own skill library: ``$CIP_TAMP_SKILLS``, else ``$XDG_DATA_HOME/cip-tamp/skills``, else
+    ``~/.local/share/cip-tamp/skills`` (the XDG default). Why not ``data_dir("skills")``: in a pip-installed
+    cip-tamp that is inside site-packages, which is not the user's to write and a reinstall replaces. The
+    folder need not exist (an empty library); ``skills register`` creates it."""
+    override = os.environ.get("CIP_TAMP_SKILLS")
+    if override:
+        return Path(override).expanduser()
+    xdg = os.environ.get("XDG_DATA_HOME", "")
+    base = Path(xdg) if os.path.isabs(xdg) else Path.home() / ".local" / "share"  # XDG: ignore a relative one
+    return base / "cip-tamp" / "skills"

@@ -30,7 +30,7 @@ class RunRequest:
     goal_text: str
     goal: Formula
     seed: int = 0
-    skills: Path | None = None  # skill library folder (default: the data folder's skills/)
+    skills: tuple[Path, ...] | None = None  # library folders, lowest priority first (None: SkillLibrary.load()'s)
     out: Path | None = None  # where report.json (and run.gif) go; None: nowhere
     record: bool = False
     gui: bool = False
@@ -53,7 +53,8 @@ def execute_goal(request: RunRequest, on_step: Callable[[StepReport], None] | No
     """Sample the scene for ``request.seed``, plan each goal over the library and execute it; ``on_goal``
     sees each goal's report (numbered from 1). One goal gives its :class:`RunReport` (the report.json
     format of a single goal), several a :class:`SequenceReport`."""
-    library = library if library is not None else SkillLibrary.load(request.skills)
+    if library is None:
+        library = SkillLibrary.load() if request.skills is None else SkillLibrary.layered(request.skills)
     with World.from_domain(request.domain, seed=request.seed, gui=request.gui) as world:
         executor = Executor(world, library, load_planning_domain(request.domain), request.config, request.seed)
         recorder = Recorder(world) if request.record else None
