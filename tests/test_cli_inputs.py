@@ -23,7 +23,7 @@ def test_evaluate_of_an_unknown_domain_is_one_line_exit_2_as_a_process():
 
 
 @pytest.mark.parametrize("args, fragment", [
-    ((*KITCHEN_GOAL, "--skills", "EMPTY"), "missing skill"),
+    ((*KITCHEN_GOAL, "--no-default-skills", "--skills", "EMPTY"), "missing skill"),
     (("--domain", "kitchen", "--goal", "(open drawer9)"), "unknown object in goal 'drawer9'"),
     (("--domain", "kitchen", "--goal", "(and (open door1) (closed door1))"), "cannot all hold together"),
     ((*KITCHEN_GOAL, "--max-grasps", "0"), "--max-grasps: expected at least 1"),

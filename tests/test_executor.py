@@ -138,8 +138,8 @@ def test_run_rejects_bad_goals_in_one_line(goal, message, tmp_path):
 
 
 def test_run_without_skills_says_which_is_missing(tmp_path):
-    out = _cli("run", "--domain", "kitchen", "--goal", "(open drawer1)", "--skills", str(tmp_path),
-               "--out", str(tmp_path / "run"))
+    out = _cli("run", "--domain", "kitchen", "--goal", "(open drawer1)", "--no-default-skills",
+               "--skills", str(tmp_path), "--out", str(tmp_path / "run"))
     assert out.returncode == 2 and "missing skill" in out.stderr
 
 

@@ -55,8 +55,8 @@ def test_the_first_goal_that_fails_stops_the_run_and_is_named(tmp_path):
     door no registered skill (the opening ones only) closes it again: goal 2 fails, goal 3 never runs,
     goal 1's steps are kept."""
     skills = _library(tmp_path, "open_door", "open_drawer")
-    out = _run(tmp_path, "--skills", str(skills), "--goal", "(open door1)", "--goal", "(closed door1)",
-               "--goal", "(open drawer1)")
+    out = _run(tmp_path, "--no-default-skills", "--skills", str(skills), "--goal", "(open door1)",
+               "--goal", "(closed door1)", "--goal", "(open drawer1)")
     assert out.returncode == 1, out.stdout + out.stderr
     report = json.loads((tmp_path / "run" / "report.json").read_text())
     assert not report["success"] and report["not_run"] == ["(open drawer1)"]
@@ -82,7 +82,8 @@ def test_a_later_goal_no_registered_skill_reaches_is_refused_up_front(tmp_path, 
     """With the door skill alone, the drawer is out of reach whatever goal 1 leaves behind: any state a
     run gets to is reached from the reset scene by the same skills, so the check from there is sound."""
     skills = _library(tmp_path, "open_door")
-    assert_refused(capsys, "run", "--domain", "kitchen", "--skills", str(skills), "--goal", "(open door1)",
+    assert_refused(capsys, "run", "--domain", "kitchen", "--no-default-skills", "--skills", str(skills),
+                   "--goal", "(open door1)",
                    "--goal", "(open drawer1)", "--out", str(tmp_path / "run"),
                    fragments=("goal 2 (open drawer1)", "missing skill"))
     assert not (tmp_path / "run").exists()

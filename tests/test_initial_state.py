@@ -97,7 +97,8 @@ def test_a_goal_the_initial_state_satisfies_runs_zero_steps(capsys, tmp_path):
     """With no skills at all: only a run that starts open can reach the goal."""
     (tmp_path / "no_skills").mkdir()
     code, out, err = run_cli(capsys, "run", "--domain", "kitchen_open", "--goal", "(and (open drawer1) (open door1))",
-                             "--out", str(tmp_path / "run"), "--skills", str(tmp_path / "no_skills"))
+                             "--out", str(tmp_path / "run"), "--no-default-skills",
+                             "--skills", str(tmp_path / "no_skills"))
     assert code == 0, err
     assert "the goal already holds (0 steps)" in out and "goal reached" in out
     report = json.loads((tmp_path / "run" / "report.json").read_text())
@@ -105,8 +106,8 @@ def test_a_goal_the_initial_state_satisfies_runs_zero_steps(capsys, tmp_path):
 
 
 def test_evaluate_starts_every_scene_in_its_initial_state(capsys, tmp_path):
-    code, out, err = run_cli(capsys, "evaluate", "--domain", "kitchen_open", "--goal", "(open drawer1)",
-                             "--scenes", "2", "--json", "--skills", str(tmp_path))  # no skills: must start open
+    code, out, err = run_cli(capsys, "evaluate", "--domain", "kitchen_open", "--goal", "(open drawer1)",  # no skills:
+                             "--scenes", "2", "--json", "--no-default-skills", "--skills", str(tmp_path))  # starts open
     assert code == 0, err
     result = json.loads(out)
     assert result["success_rate"] == 1.0 and result["scenes"] == 2

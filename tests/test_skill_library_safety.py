@@ -236,7 +236,7 @@ def test_skills_list_json(tmp_path):
     library = tmp_path / "skills"
     write_skill(library, open_door())
     save_skill(library / "push_door", spec("push_door", "door"))
-    out = _cli("skills", "--skills", str(library), "list", "--json")
+    out = _cli("skills", "--no-default-skills", "--skills", str(library), "list", "--json")
     assert out.returncode == 0, out.stderr
     rows = json.loads(out.stdout)
     assert [r["name"] for r in rows] == ["open_door", "push_door"]
@@ -244,4 +244,4 @@ def test_skills_list_json(tmp_path):
     assert door["version"] == 1 and door["object_type"] == "door" and door["parameters"] == {"o": "door"}
     assert door["tensors"] == 6 and door["policy"] == "policy.safetensors"
     assert door["path"] == str(library / "open_door")
-    assert push["tensors"] == 0 and push["policy"] is None
+    assert push["tensors"] == 0 and push["policy"] is None and push["shadowed_by"] is None

@@ -48,12 +48,13 @@ def test_plan_errors_are_one_line_exit_2(capsys, skills, goal, message):
 
 
 def test_plan_without_skills_names_the_missing_skill(capsys, tmp_path):
-    code, _, err = _run(capsys, "plan", "--domain", "kitchen", "--goal", "(open drawer1)", "--skills", str(tmp_path))
+    code, _, err = _run(capsys, "plan", "--domain", "kitchen", "--goal", "(open drawer1)", "--no-default-skills",
+                        "--skills", str(tmp_path))
     assert code == 2 and "missing skill" in err and "(open drawer1)" in err
 
 
 def test_skills_list_show_validate_register(capsys, skills, tmp_path):
-    code, out, _ = _run(capsys, "skills", "--skills", str(skills), "list")
+    code, out, _ = _run(capsys, "skills", "--no-default-skills", "--skills", str(skills), "list")
     assert code == 0 and [line.split()[0] for line in out.splitlines()] == ["open_door", "open_drawer"]
     code, out, _ = _run(capsys, "skills", "--skills", str(skills), "show", "open_drawer")
     assert code == 0 and "(:action open_drawer" in out and "sha256" in out

@@ -94,7 +94,8 @@ def test_a_timeout_is_named_or_hands_over_and_leaves_no_files(tmp_path, skills, 
     temp.mkdir()
     env = {**os.environ, "TMPDIR": str(temp), "PYTHONPATH": os.pathsep.join([str(ROOT), os.environ.get("PYTHONPATH", "")])}
     done = subprocess.run([sys.executable, "-m", "cip_tamp.cli.main", "plan", "--domain", "kitchen", "--goal",
-                           "(open drawer1)", "--skills", str(skills), "--profile", str(tmp_path / "task.yaml")],
+                           "(open drawer1)", "--no-default-skills", "--skills", str(skills),
+                           "--profile", str(tmp_path / "task.yaml")],
                           check=False, capture_output=True, text=True, env=env, cwd=tmp_path, timeout=120)
     assert done.stderr.startswith(stderr), done.stderr
     assert done.returncode == (2 if "error" in stderr else 0)

@@ -13,6 +13,7 @@ import sys
 
 from cip_tamp.cli.arg_types import non_negative_int, positive_int, rate
 from cip_tamp.cli.goal_args import add_goal_arguments, check_goals, resolve_goals
+from cip_tamp.cli.skill_args import load_library, tell_shadowed
 from cip_tamp.tamp.executor import ExecutorConfig
 
 
@@ -35,9 +36,11 @@ def run(args: argparse.Namespace) -> int:
 
     domain, goals = resolve_goals(args)
     config = ExecutorConfig(max_grasps=args.max_grasps)
-    check_goals(domain, goals, args.skills, args.seed)
+    library = load_library(args)  # each scene loads it again from its folders (also on Ray), quietly
+    check_goals(domain, goals, library, args.seed)
+    tell_shadowed(library)
     first, *later = goals
-    request = RunRequest(domain, first.text, first.formula, args.seed, args.skills, config=config,
+    request = RunRequest(domain, first.text, first.formula, args.seed, library.folders, config=config,
                          later_goals=tuple(later))
     result = evaluate_goal(request, args.scenes, args.address, args.ray or args.address is not None,
                       progress=not args.json)

@@ -10,11 +10,13 @@ import argparse
 from pathlib import Path
 from typing import TYPE_CHECKING
 
+from cip_tamp.cli.skill_args import add_skills_arguments
 from cip_tamp.errors import CipTampError
 from cip_tamp.pddl import Formula
 from cip_tamp.tamp.goals import Goal, GoalError, parse_goal, read_problem_file
 
 if TYPE_CHECKING:  # the planner is imported only once a goal has parsed
+    from cip_tamp.tamp.library import SkillLibrary
     from cip_tamp.tamp.planner import Plan
 
 
@@ -25,7 +27,7 @@ def add_goal_arguments(parser: argparse.ArgumentParser, required: bool = True) -
                       help='PDDL goal, e.g. "(open drawer1)" or "(and (open door1) (open drawer1))"; '
                            "run and evaluate take it repeated: the goals in order, in one world")
     goal.add_argument("--problem", type=Path, help="PDDL problem file with (:domain ...) and (:goal ...)")
-    parser.add_argument("--skills", type=Path, help="skill library folder (default: the data folder's skills/)")
+    add_skills_arguments(parser)
 
 
 def resolve_goals(args: argparse.Namespace) -> tuple[str, list[Goal]]:
@@ -56,30 +58,30 @@ def resolve_goal(args: argparse.Namespace) -> tuple[str, str, Formula]:
     return domain_name, goals[0].text, goals[0].formula
 
 
-def plan_in_reset_scene(domain_name: str, goal: Formula, skills: Path | None, seed: int,
+def plan_in_reset_scene(domain_name: str, goal: Formula, library: SkillLibrary, seed: int,
                         profile: Path | None = None) -> Plan:
     """Plan ``goal`` in the scene of ``seed`` as a reset world holds it, without a simulator (``plan``).
     As a check it refuses what a run would refuse up front (an unknown or broken domain, a missing or
     tampered skill, a goal no skill reaches), once, so ``evaluate`` never turns bad input into a failure
     per scene."""
     from cip_tamp.scene.domain import load_domain
-    from cip_tamp.tamp import SkillLibrary, load_planning_domain, load_task_profile, plan_task
+    from cip_tamp.tamp import load_planning_domain, load_task_profile, plan_task
     from cip_tamp.tamp.scene_view import SceneView
 
     scene_domain = load_domain(domain_name)
     world = SceneView(scene_domain, scene_domain.sample_scene(seed))
-    return plan_task(load_planning_domain(domain_name), SkillLibrary.load(skills), world, goal,
+    return plan_task(load_planning_domain(domain_name), library, world, goal,
                      load_task_profile(profile))
 
 
-def check_goals(domain_name: str, goals: list[Goal], skills: Path | None, seed: int) -> None:
+def check_goals(domain_name: str, goals: list[Goal], library: SkillLibrary, seed: int) -> None:
     """:func:`plan_in_reset_scene` for each goal, each from the reset scene. Sound for a later goal too: every world
     a run gets to was reached from the reset scene by the registered skills, so a goal they cannot reach
     from there they cannot reach after goal 1 either. (The converse need not hold: a goal reachable from
     the reset scene may be out of reach after goal 1; the run then stops at it and names it.)"""
     for k, goal in enumerate(goals, 1):
         try:
-            plan_in_reset_scene(domain_name, goal.formula, skills, seed)
+            plan_in_reset_scene(domain_name, goal.formula, library, seed)
         except CipTampError as err:
             raise _numbered(err, k, goal.text, len(goals)) from None
 

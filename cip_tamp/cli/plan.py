@@ -14,6 +14,7 @@ from pathlib import Path
 
 from cip_tamp.cli.arg_types import non_negative_int
 from cip_tamp.cli.goal_args import add_goal_arguments, plan_in_reset_scene, resolve_goal
+from cip_tamp.cli.skill_args import load_library, tell_shadowed
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -26,7 +27,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 def run(args: argparse.Namespace) -> int:
     domain_name, _, goal = resolve_goal(args)
-    plan = plan_in_reset_scene(domain_name, goal, args.skills, args.seed, args.profile)
+    library = load_library(args)
+    plan = plan_in_reset_scene(domain_name, goal, library, args.seed, args.profile)
+    tell_shadowed(library)
     steps = [str(step) for step in plan.steps]
     if args.json:
         print(json.dumps(steps))

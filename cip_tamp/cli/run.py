@@ -16,6 +16,7 @@ from pathlib import Path
 from cip_tamp.cli.arg_types import non_negative_int
 from cip_tamp.cli.goal_args import add_goal_arguments, check_goals, resolve_goals
 from cip_tamp.cli.outputs import output_folder
+from cip_tamp.cli.skill_args import load_library, tell_shadowed
 from cip_tamp.tamp.executor import ExecutorConfig
 from cip_tamp.tamp.goals import Goal
 from cip_tamp.tamp.report import RunReport, SequenceReport, StepReport
@@ -47,12 +48,14 @@ def execute(args: argparse.Namespace, domain: str, goals: list[Goal], record: bo
     from cip_tamp.tamp.session import RunRequest, execute_goal
 
     output_folder(args.out)  # before the simulator starts: a bad --out must not cost the run
-    check_goals(domain, goals, args.skills, args.seed)  # every goal, before the first one runs
+    library = load_library(args)
+    check_goals(domain, goals, library, args.seed)  # every goal, before the first one runs
+    tell_shadowed(library)
     first, *later = goals
-    request = RunRequest(domain, first.text, first.formula, args.seed, args.skills, args.out, record, args.gui,
-                         ExecutorConfig(max_grasps=args.max_grasps), tuple(later))
+    request = RunRequest(domain, first.text, first.formula, args.seed, library.folders, args.out, record,
+                         args.gui, ExecutorConfig(max_grasps=args.max_grasps), tuple(later))
     print(f"# {domain}, seed {args.seed}: executing {request.goals_text}", file=sys.stderr, flush=True)
-    report = execute_goal(request, _print_step, on_goal=lambda k, r: _print_goal(k, len(goals), r))
+    report = execute_goal(request, _print_step, library, on_goal=lambda k, r: _print_goal(k, len(goals), r))
     if len(goals) > 1:
         print(_verdict(f"all {len(goals)} goals reached", "NOT all goals reached", report))
     print(f"report: {args.out / 'report.json'}" + (f", recording: {args.out / 'run.gif'}" if record else ""))

@@ -1,4 +1,8 @@
-"""``cip-tamp skills list [--json] | show NAME | validate PATH | register PATH``: the library on disk."""
+"""``cip-tamp skills list [--json] | show NAME | validate PATH | register PATH``: the libraries on disk.
+
+``list`` shows every skill of every library with the folder it comes from, the hidden ones too (marked
+shadowed); ``register`` writes into the highest library: the user's own unless ``--skills DIR`` names
+another, so a pip-installed cip-tamp never writes into its own package."""
 
 from __future__ import annotations
 
@@ -9,13 +13,13 @@ from typing import Any
 
 from cip_tamp.cip import CIP, SkillSpec
 from cip_tamp.cip.skill_file import verify_skill
-from cip_tamp.paths import data_dir
+from cip_tamp.cli.skill_args import add_skills_arguments, load_library, skill_folders, tell_shadowed
+from cip_tamp.errors import CipTampError
 from cip_tamp.tamp import DuplicateSkillError, SkillLibrary
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument("--skills", type=Path,
-                        help="skill library folder (default: the data folder's skills/)")
+    add_skills_arguments(parser)
     sub = parser.add_subparsers(dest="action", metavar="ACTION", required=True)
     listing = sub.add_parser("list", help="one line per registered skill")
     listing.add_argument("--json", action="store_true", help="print one JSON array of the skills instead")
@@ -23,8 +27,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     sub.add_parser("validate", help="load and verify a skill folder without registering it").add_argument(
         "path", type=Path)
     register = sub.add_parser("register", help="verify a skill folder and copy skill.yaml and the files it "
-                                               "lists into the library (symlinks and files over "
-                                               "CIP_TAMP_MAX_SKILL_FILE_MB, default 512, are refused)")
+                                               "lists into your library, or the last --skills DIR (symlinks "
+                                               "and files over CIP_TAMP_MAX_SKILL_FILE_MB, default 512, "
+                                               "are refused)")
     register.add_argument("path", type=Path)
     register.add_argument("--replace", action="store_true",
                           help="replace a registered skill of the same name")
@@ -36,13 +41,20 @@ def _summary(spec: SkillSpec) -> str:
     return f"{spec.name:<20} v{spec.version:<3} {spec.object_type:<10} ({params})  {weights}"
 
 
-def _row(skill: CIP) -> dict[str, Any]:
-    """What ``list --json`` says of a skill: what the one-line summary says, as fields."""
-    spec, root = skill.spec, getattr(skill, "root", None)
+def _root(skill: CIP) -> str | None:
+    root = getattr(skill, "root", None)
+    return str(root) if root is not None else None
+
+
+def _row(skill: CIP, shadowed_by: CIP | None = None) -> dict[str, Any]:
+    """What ``list --json`` says of a skill: what its line says, as fields (``shadowed_by``: the skill
+    folder of the one that hides it)."""
+    spec = skill.spec
     policy = spec.files.policy
     return {"name": spec.name, "version": spec.version, "object_type": spec.object_type,
             "parameters": dict(spec.pddl.parameters), "tensors": len(policy.tensors) if policy else 0,
-            "policy": policy.path if policy else None, "path": str(root) if root is not None else None}
+            "policy": policy.path if policy else None, "path": _root(skill),
+            "shadowed_by": _root(shadowed_by) if shadowed_by is not None else None}
 
 
 def _show(skill: CIP) -> None:
@@ -58,29 +70,55 @@ def _show(skill: CIP) -> None:
             print(f"{role + ':':<12} {entry.path}  sha256 {entry.sha256[:16]}...")
 
 
+def _entries(library: SkillLibrary) -> list[tuple[CIP, Path | None, CIP | None]]:
+    """(skill, its library folder, the skill hiding it) by name, the one in use first, then those it hides
+    from the highest library down."""
+    used = [(skill, _folder(skill), None) for skill in library]
+    hidden = [(h.skill, h.folder, library.get(h.skill.spec.name)) for h in reversed(library.shadowed)]
+    return sorted(used + hidden, key=lambda entry: entry[0].spec.name)  # stable: used first
+
+
+def _folder(skill: CIP) -> Path | None:
+    root = getattr(skill, "root", None)
+    return root.parent if root is not None else None
+
+
 def _list(library: SkillLibrary, as_json: bool) -> None:
+    entries = _entries(library)
     if as_json:
-        print(json.dumps([_row(skill) for skill in library], indent=1))
+        print(json.dumps([_row(skill, by) for skill, _, by in entries], indent=1))
         return
-    for skill in library:
-        print(_summary(skill.spec))
-    if not len(library):
-        print(f"(no skills in {library.folder})")
+    for skill, folder, by in entries:
+        hidden = f"  (shadowed by {_folder(by)})" if by is not None else ""
+        print(f"{_summary(skill.spec)}  {folder}{hidden}")
+    if not entries:
+        print(f"(no skills in {', '.join(map(str, library.folders)) or 'no library folder'})")
+
+
+def _register(args: argparse.Namespace) -> None:
+    library = SkillLibrary.layered(skill_folders(args, new_last=True))  # tells only what this register hides
+    if library.folder is None:
+        raise CipTampError("register: no library to write into; give --skills DIR or drop --no-default-skills")
+    known = len(library.shadowed)
+    try:
+        skill = library.install(args.path, replace=args.replace)
+    except DuplicateSkillError as err:
+        raise err.with_remedy("pass --replace to swap it") from None
+    print(f"registered {skill.spec.name} v{skill.spec.version} in {library.folder}")
+    tell_shadowed(library, known)
 
 
 def run(args: argparse.Namespace) -> int:
     if args.action == "validate":
         print(f"ok: {_summary(verify_skill(args.path))}")
-        return 0
-    library = SkillLibrary.load(args.skills or data_dir("skills"))
-    if args.action == "list":
-        _list(library, args.json)
-    elif args.action == "show":
-        _show(library.get(args.name))
+    elif args.action == "register":
+        _register(args)
     else:
-        try:
-            skill = library.install(args.path, replace=args.replace)
-        except DuplicateSkillError as err:
-            raise err.with_remedy("pass --replace to swap it") from None
-        print(f"registered {skill.spec.name} v{skill.spec.version} in {library.folder}")
+        library = load_library(args)
+        shown = library.get(args.name) if args.action == "show" else None  # an unknown name: one line
+        tell_shadowed(library)
+        if shown is not None:
+            _show(shown)
+        else:
+            _list(library, args.json)
     return 0
