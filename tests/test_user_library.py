@@ -63,8 +63,8 @@ def test_tests_and_their_subprocesses_never_see_the_real_home_library(user_skill
     assert os.environ["CIP_TAMP_SKILLS"] == str(user_skills) and user_skills_dir() == user_skills
     assert user_skills.is_relative_to(tmp_path_factory.getbasetemp())
     script = "from cip_tamp.paths import user_skills_dir; print(user_skills_dir())"
-    seen = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, check=True).stdout.strip()
-    assert seen == str(user_skills)
+    seen = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, check=True).stdout
+    assert seen == f"{user_skills}\n"
 
 
 def test_a_missing_user_library_is_empty_not_an_error(user_skills):
@@ -115,6 +115,9 @@ def test_a_user_skill_overrides_the_shipped_one_in_list_and_plan(tmp_path, user_
     drawers = [line for line in listed.stdout.splitlines() if line.startswith("open_drawer")]
     assert len(drawers) == 2 and "v7" in drawers[0] and str(user_skills) in drawers[0]
     assert "shadowed" not in drawers[0] and f"{SHIPPED}  (shadowed by {user_skills})" in drawers[1]
+    shown = _cli("skills", "show", "open_drawer")
+    assert shown.stdout.startswith("open_drawer v7:")
+    assert f"folder:      {user_skills / 'open_drawer'}\n" in shown.stdout
     rows = json.loads(_cli("skills", "list", "--json").stdout)
     by_path = {r["path"]: r for r in rows if r["name"] == "open_drawer"}
     assert by_path[str(user_skills / "open_drawer")]["shadowed_by"] is None
@@ -136,6 +139,18 @@ def test_skills_dirs_stack_in_the_order_given(capsys, tmp_path):
         assert err.count("overrides") == 2 and f"open_drawer from {winner} overrides the one in" in err
     code, out, err = run_cli(capsys, *KITCHEN_PLAN, "--skills", str(low), "--skills", str(high))
     assert code == 0 and out == "open_drawer drawer1\n", err
+    code, out, err = run_cli(capsys, "skills", "--skills", str(high), "show", "open_drawer",
+                             "--skills", str(low))
+    assert code == 0 and out.startswith("open_drawer v2:"), err  # after the action: still in order, on top
+
+
+def test_skills_options_may_follow_the_action(capsys, tmp_path, user_skills):
+    source = write_skill(tmp_path / "run", spec("push_drawer", "drawer"))
+    code, out, err = run_cli(capsys, "skills", "register", str(source), "--skills", str(tmp_path / "lab"))
+    assert code == 0 and out == f"registered push_drawer v1 in {tmp_path / 'lab'}\n", err
+    code, out, err = run_cli(capsys, "skills", "list", "--no-default-skills",
+                             "--skills", str(tmp_path / "lab"))
+    assert code == 0 and [line.split()[0] for line in out.splitlines()] == ["push_drawer"], err
 
 
 def test_no_default_skills_uses_only_the_named_folders(capsys, tmp_path):

@@ -21,26 +21,30 @@ if TYPE_CHECKING:  # the library (and the skill file readers) only once the comm
     from cip_tamp.tamp.library import SkillLibrary
 
 
-def add_skills_arguments(parser: argparse.ArgumentParser) -> None:
+def add_skills_arguments(parser: argparse.ArgumentParser, after_action: bool = False) -> None:
+    """``after_action``: on a sub-command's parser (``skills list --skills DIR``), whose values argparse
+    would write over those given before the action; they get their own names and come after them."""
+    tail = "_after_action" if after_action else ""
     parser.add_argument("--skills", type=Path, action="append", default=[], metavar="DIR",
+                        dest=f"skills{tail}",
                         help="a skill library folder over the shipped skills and yours (repeatable: a later "
                              "one wins a name); default: the shipped skills, then $CIP_TAMP_SKILLS or "
                              "~/.local/share/cip-tamp/skills")
-    parser.add_argument("--no-default-skills", action="store_true",
+    parser.add_argument("--no-default-skills", action="store_true", dest=f"no_default_skills{tail}",
                         help="use only the --skills folders, not the shipped skills nor yours")
 
 
 def skill_folders(args: argparse.Namespace, new_last: bool = False) -> tuple[Path, ...]:
     """The library folders the command uses, lowest priority first. ``new_last``: the last may not exist
     yet (``skills register`` creates the folder it writes into)."""
-    given: list[Path] = args.skills
+    given: list[Path] = [*args.skills, *getattr(args, "skills_after_action", [])]
     for k, folder in enumerate(given):
         if folder.is_dir() or (new_last and k == len(given) - 1 and not folder.exists()):
             continue
         problem = "not a folder" if folder.exists() else "no such folder"
         raise CipTampError(f"--skills {folder}: {problem}; give a skill library folder (one folder per "
                            "skill, each with its skill.yaml)")
-    if args.no_default_skills:
+    if args.no_default_skills or getattr(args, "no_default_skills_after_action", False):
         return tuple(given)
     from cip_tamp.tamp.library import SkillLibrary
 

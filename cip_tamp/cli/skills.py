@@ -23,7 +23,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     sub = parser.add_subparsers(dest="action", metavar="ACTION", required=True)
     listing = sub.add_parser("list", help="one line per registered skill")
     listing.add_argument("--json", action="store_true", help="print one JSON array of the skills instead")
-    sub.add_parser("show", help="a skill's PDDL action, success test, spaces and files").add_argument("name")
+    show = sub.add_parser("show", help="a skill's PDDL action, success test, spaces and files")
+    show.add_argument("name")
     sub.add_parser("validate", help="load and verify a skill folder without registering it").add_argument(
         "path", type=Path)
     register = sub.add_parser("register", help="verify a skill folder and copy skill.yaml and the files it "
@@ -33,6 +34,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     register.add_argument("path", type=Path)
     register.add_argument("--replace", action="store_true",
                           help="replace a registered skill of the same name")
+    for action in (listing, show, register):
+        add_skills_arguments(action, after_action=True)
 
 
 def _summary(spec: SkillSpec) -> str:
@@ -61,6 +64,7 @@ def _show(skill: CIP) -> None:
     spec = skill.spec
     print(f"{spec.name} v{spec.version}: {spec.description or '(no description)'}")
     print(f"object type: {spec.object_type}")
+    print(f"folder:      {_root(skill) or '(registered from Python)'}")
     print(spec.pddl.to_pddl(spec.name))
     print(f"success:     ?{spec.success.object} {spec.success.joint}")
     print(f"observation: {spec.observation.dim} ({', '.join(spec.observation.names)})")
@@ -98,7 +102,7 @@ def _list(library: SkillLibrary, as_json: bool) -> None:
 def _register(args: argparse.Namespace) -> None:
     library = SkillLibrary.layered(skill_folders(args, new_last=True))  # tells only what this register hides
     if library.folder is None:
-        raise CipTampError("register: no library to write into; give --skills DIR or drop --no-default-skills")
+        raise CipTampError("register: no library to write into; give --skills DIR, or no --no-default-skills")
     known = len(library.shadowed)
     try:
         skill = library.install(args.path, replace=args.replace)
