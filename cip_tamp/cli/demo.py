@@ -1,9 +1,10 @@
 """``cip-tamp demo``: the main job -- open the drawer behind the closed cabinet door, headless.
 
 The same as ``cip-tamp run --domain kitchen --goal "(open drawer1)" --seed 1 --record --out out/demo``
-with the skills shipped in ``skills/`` (or yours of the same name): the planner finds open_door then open_drawer and the executor
-runs both, writing ``out/demo/report.json`` and ``out/demo/run.gif``. Seed 1 is a scene the shipped
-skills solve; ``cip-tamp evaluate`` gives the success rate over many scenes (README, "Status").
+with the skills shipped in ``skills/`` (or yours of the same name): the planner finds open_door then
+open_drawer and the executor runs both, writing ``out/demo/report.json`` and ``out/demo/run.gif``.
+Seed 1 is a scene the shipped skills solve; ``cip-tamp evaluate`` gives the success rate over many
+scenes (README, "Status").
 """
 
 from __future__ import annotations

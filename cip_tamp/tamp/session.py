@@ -30,7 +30,7 @@ class RunRequest:
     goal_text: str
     goal: Formula
     seed: int = 0
-    skills: tuple[Path, ...] | None = None  # library folders, lowest priority first (None: SkillLibrary.load()'s)
+    skills: tuple[Path, ...] | None = None  # library folders, lowest first; None: SkillLibrary.load()'s
     out: Path | None = None  # where report.json (and run.gif) go; None: nowhere
     record: bool = False
     gui: bool = False
