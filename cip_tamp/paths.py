@@ -27,6 +27,24 @@ def data_dir(kind: str) -> Path:
     return data_root() / kind
 
 
+def domain_folder(name_or_path: str | Path) -> Path:
+    """A domain's folder: a path (a value with a ``/``, or a folder that holds a ``scene.yaml``), made
+    absolute, or else a name in the data folder's ``domains/``. Why paths too: a pip-installed user cannot
+    write into the package's ``domains/``, so every command that takes a domain name takes a folder the
+    user made. Absolute, because training, Ray workers and subprocesses may run from another folder.
+    Whether the folder is a domain is for the loaders to say (:func:`cip_tamp.scene.domain.domain_dir`)."""
+    text = str(name_or_path)
+    path = Path(text).expanduser()
+    if "/" in text or os.sep in text or (path / "scene.yaml").is_file():
+        return path.resolve()
+    return data_dir("domains") / text
+
+
+def is_domain_path(name_or_path: str | Path) -> bool:
+    """Whether a ``--domain`` value names a folder the user made rather than a shipped domain."""
+    return domain_folder(name_or_path) != data_dir("domains") / Path(str(name_or_path)).name
+
+
 def resolve_resource(uri: str, base: Path | None = None) -> Path:
     """Resolve ``pybullet_data://franka_panda/panda.urdf``, ``data://domains/...`` or a plain path."""
     if uri.startswith("pybullet_data://"):

@@ -42,6 +42,15 @@ def rate(text: str) -> float:
     return value
 
 
+def domain_arg(text: str) -> str:
+    """``--domain``: a shipped domain's name as given, or a domain folder the user made, as an absolute path
+    (:func:`cip_tamp.paths.domain_folder`), so a run records where it is and Ray workers find it. Whether it
+    is a domain the loaders say, as one line, before any work."""
+    from cip_tamp.paths import domain_folder, is_domain_path
+
+    return str(domain_folder(text)) if is_domain_path(text) else text
+
+
 def narrow_type(parser: argparse.ArgumentParser, option: str, type_: Callable[[str], Any]) -> None:
     """Parse an already declared option (e.g. one generated from a config dataclass) with ``type_``, so the
     dataclass stays the one place of its default and help."""

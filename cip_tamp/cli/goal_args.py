@@ -10,6 +10,7 @@ import argparse
 from pathlib import Path
 from typing import TYPE_CHECKING
 
+from cip_tamp.cli.arg_types import domain_arg
 from cip_tamp.errors import CipTampError
 from cip_tamp.pddl import Formula
 from cip_tamp.tamp.goals import Goal, GoalError, parse_goal, read_problem_file
@@ -19,7 +20,9 @@ if TYPE_CHECKING:  # the planner is imported only once a goal has parsed
 
 
 def add_goal_arguments(parser: argparse.ArgumentParser, required: bool = True) -> None:
-    parser.add_argument("--domain", help="domain name (a folder in domains/); default: the problem file's")
+    parser.add_argument("--domain", type=domain_arg,
+                        help="a shipped domain's name, or a domain folder you made (a path, e.g. ./my_kitchen); "
+                             "default: the problem file's")
     goal = parser.add_mutually_exclusive_group(required=required)
     goal.add_argument("--goal", action="append",
                       help='PDDL goal, e.g. "(open drawer1)" or "(and (open door1) (open drawer1))"; '
@@ -32,9 +35,9 @@ def resolve_goals(args: argparse.Namespace) -> tuple[str, list[Goal]]:
     """(domain name, parsed goals in order) from ``--domain`` with ``--goal``s or ``--problem``."""
     if args.problem is not None:
         domain_name, goal = read_problem_file(args.problem)
-        if args.domain is not None and args.domain != domain_name:
+        if args.domain is not None and domain_name not in (args.domain, Path(args.domain).name):
             raise GoalError(f"{args.problem}: is for domain '{domain_name}', not '{args.domain}'")
-        return domain_name, [Goal(str(args.problem), goal)]
+        return args.domain or domain_name, [Goal(str(args.problem), goal)]
     if args.domain is None:
         raise GoalError("--domain is required with --goal")
     return args.domain, [_parsed(k, text, len(args.goal)) for k, text in enumerate(args.goal, 1)]

@@ -10,13 +10,14 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-from cip_tamp.cli.arg_types import non_negative_int
+from cip_tamp.cli.arg_types import domain_arg, non_negative_int
 from cip_tamp.cli.outputs import image_output
 from cip_tamp.errors import CipTampError
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument("--domain", default="door", help="domain to sample a scene from (default: door)")
+    parser.add_argument("--domain", type=domain_arg, default="door",
+                        help="domain to sample a scene from: a name or a folder you made (default: door)")
     parser.add_argument("--part", help="part to grasp (default: the scene's first part)")
     parser.add_argument("--seed", type=non_negative_int, default=0, help="scene seed (default: 0)")
     parser.add_argument("--out", type=Path, default=Path("grasps.png"),

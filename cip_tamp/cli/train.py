@@ -11,7 +11,7 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-from cip_tamp.cli.arg_types import narrow_type, non_negative_int
+from cip_tamp.cli.arg_types import domain_arg, narrow_type, non_negative_int
 from cip_tamp.cli.outputs import output_folder
 from cip_tamp.learning.cli_args import add_dataclass_arguments, dataclass_from_args
 from cip_tamp.learning.trainer import TrainArgs, Trainer
@@ -20,6 +20,7 @@ from cip_tamp.learning.trainer import TrainArgs, Trainer
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     add_dataclass_arguments(parser, TrainArgs)
     narrow_type(parser, "--seed", non_negative_int)
+    narrow_type(parser, "--domain", domain_arg)
     parser.add_argument("--skill-out", default=None, help="also save the trained skill to this folder")
 
 

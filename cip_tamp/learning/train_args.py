@@ -22,7 +22,7 @@ class TrainArgs:
     """One training run (the fields are the ``cip-tamp train`` options)."""
 
     task: str = "door"  # a shipped definition's task name: door, drawer, slide, lever, open_door, open_drawer, ...
-    domain: str = ""  # with --skill: the domain whose skills.yaml defines the skill
+    domain: str = ""  # with --skill: the domain (a name, or a folder you made) whose skills.yaml defines it
     skill: str = ""  # train this defined skill of --domain (instead of --task)
     definitions: str = ""  # with --skill: a skill definitions file to read instead of the domain's skills.yaml
     ablation: str = "cip_bc"  # e2e, head, safety, mv, cip, cip_bc, e2e_bc

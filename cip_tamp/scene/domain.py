@@ -1,7 +1,9 @@
 """Domains: ``domains/<name>/scene.yaml`` loaded into typed specs, and scenes sampled from them by seed.
 
-A scene file may ``extends: <domain>`` another (its top-level keys replace the base's), so a family that
-differs only in, say, its ``initial`` state reuses the base's objects without a copy.
+A scene file may ``extends: <domain>`` another (its top-level keys replace the base's; ``add_objects``
+appends to its objects), so a family that differs only in, say, its ``initial`` state, or a user's domain
+that puts a lever beside the kitchen's cabinet, reuses the base's objects without a copy. A domain is a
+shipped name or a folder the user made (:func:`domain_dir`).
 """
 
 from __future__ import annotations
@@ -14,8 +16,8 @@ from pathlib import Path
 import numpy as np
 import pinocchio as pin
 
-from cip_tamp.errors import ConfigError, UnknownNameError
-from cip_tamp.paths import data_dir
+from cip_tamp.errors import CipTampError, ConfigError, UnknownNameError
+from cip_tamp.paths import data_dir, domain_folder, is_domain_path
 from cip_tamp.scene.articulation import Articulation, Part, pose
 from cip_tamp.scene.cabinet import CabinetSpec, build_cabinet
 from cip_tamp.scene.mechanisms import LeverSpec, SlideSpec, build_lever, build_slide
@@ -147,6 +149,13 @@ class Domain:
         return Scene(self.name, seed, objects, initial)
 
 
+class DomainFolderError(CipTampError):
+    """``--domain PATH`` that is not a domain folder."""
+
+
+SCENE_FILE = "scene.yaml"
+
+
 def domains_dir() -> Path:
     return data_dir("domains")
 
@@ -155,37 +164,81 @@ def available_domains() -> list[str]:
     return sorted(p.parent.name for p in domains_dir().glob("*/scene.yaml"))
 
 
+def domain_dir(name_or_path: str | Path) -> Path:
+    """The folder of a domain given by name (``kitchen``) or by path (``./my_kitchen``), which must hold a
+    ``scene.yaml``; otherwise one line: the known names, or what the folder lacks."""
+    folder = domain_folder(name_or_path)
+    if (folder / SCENE_FILE).is_file():
+        return folder
+    if not is_domain_path(name_or_path):
+        raise UnknownNameError("domain", str(name_or_path), available_domains())
+    problem = "no such folder" if not folder.exists() else f"not a domain folder: it holds no {SCENE_FILE}"
+    raise DomainFolderError(f"domain '{name_or_path}': {problem}; give a shipped domain's name or a folder "
+                            f"holding {SCENE_FILE} (docs/your-first-skill.md)")
+
+
 def _scene_path(name_or_path: str | Path) -> Path:
     path = Path(name_or_path)
-    if path.suffix not in (".yaml", ".yml"):
-        path = domains_dir() / str(name_or_path) / "scene.yaml"
-        if not path.exists():
-            raise UnknownNameError("domain", str(name_or_path), available_domains())
-    return path
+    return path if path.suffix in (".yaml", ".yml") else domain_dir(name_or_path) / SCENE_FILE
+
+
+def _base_path(path: Path, base: str) -> Path:
+    """The scene file an ``extends`` names: a scene file or a domain folder relative to ``path`` (a value
+    with a ``/``), or a shipped domain's name -- never a folder of the current directory, so a user's
+    domain extends the shipped kitchen wherever the command runs."""
+    if base.endswith((".yaml", ".yml")):
+        return path.parent / base
+    if "/" in base:
+        return _scene_path(path.parent / base)
+    if base not in available_domains():
+        raise UnknownNameError("domain", base, available_domains())
+    return domains_dir() / base / SCENE_FILE
+
+
+def extended_folder(folder: Path) -> Path | None:
+    """The folder of the domain that ``folder``'s scene file extends, when that is another folder (its
+    planning domain is then the base of this one's, :mod:`cip_tamp.scene.planning_domain`)."""
+    data = read_yaml(folder / SCENE_FILE) if (folder / SCENE_FILE).is_file() else None
+    base = data.get("extends") if isinstance(data, dict) else None
+    if not isinstance(base, str):
+        return None
+    try:
+        base_folder = _base_path(folder / SCENE_FILE, base).parent.resolve()
+    except UnknownNameError as err:
+        raise ConfigError(str(folder / SCENE_FILE), "extends", str(err)) from None
+    return None if base_folder == folder.resolve() else base_folder
 
 
 def _scene_data(path: Path, seen: tuple[Path, ...] = ()) -> dict:
     """The file's mapping with its ``extends`` chain merged in (a base is checked on its own first, so an
-    error in it names the base's file)."""
+    error in it names the base's file). ``add_objects`` appends to the base's objects, after them, so every
+    base object is drawn per seed exactly as in the base."""
     data = read_yaml(path)
     if not isinstance(data, dict) or "extends" not in data:
+        if isinstance(data, dict) and "add_objects" in data:
+            raise ConfigError(str(path), "add_objects", "adds to a base scene's objects; give 'extends: "
+                                                        "BASE' too, or list them under 'objects'")
         return data
     data = dict(data)
     base = data.pop("extends")
     if not isinstance(base, str):
         raise ConfigError(str(path), "extends", f"expected a domain name or a scene file, got {base!r}")
     try:
-        base_path = _scene_path(path.parent / base if base.endswith((".yaml", ".yml")) else base)
-    except UnknownNameError as err:
+        base_path = _base_path(path, base)
+    except CipTampError as err:
         raise ConfigError(str(path), "extends", str(err)) from None
     if base_path.resolve() in seen:
         raise ConfigError(str(path), "extends", f"'{base}' extends this file again (a cycle)")
     base_data = _scene_data(base_path, (*seen, base_path.resolve()))
     from_dict(Domain, base_data, str(base_path))
-    return {**base_data, **data}
+    added = data.pop("add_objects", [])
+    if not isinstance(added, list):
+        raise ConfigError(str(path), "add_objects", f"expected a list of objects, got {added!r}")
+    objects = data.get("objects", base_data.get("objects", []))
+    return {**base_data, **data, **({"objects": [*objects, *added]} if added else {})}
 
 
 def load_domain(name_or_path: str | Path) -> Domain:
-    """A domain by name (``kitchen``) or by path to a ``scene.yaml``."""
+    """A domain by name (``kitchen``), by folder (``./my_kitchen``) or by path to a ``scene.yaml``."""
     path = _scene_path(name_or_path)
     return replace(from_dict(Domain, _scene_data(path, (path.resolve(),)), str(path)), source=str(path))

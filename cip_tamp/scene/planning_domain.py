@@ -17,9 +17,10 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from cip_tamp.errors import CipTampError, ConfigError, UnknownNameError
-from cip_tamp.paths import data_dir
+from cip_tamp.paths import data_dir, domain_folder, is_domain_path
 from cip_tamp.pddl import ROOT_TYPE, supertypes, typed_list
 from cip_tamp.scene.conditions import JointFraction
+from cip_tamp.scene.domain import SCENE_FILE, domain_dir, extended_folder
 from cip_tamp.schema import from_dict, read_text, read_yaml, require
 from cip_tamp.sexpr import PddlSyntaxError, SExpr, SList, Sym, read_sexpr
 
@@ -124,9 +125,12 @@ def parse_domain_pddl(text: str) -> tuple[str, dict[str, str], dict[str, tuple[t
         else:
             raise PddlSyntaxError(text, node.pos, "only :requirements, :types and :predicates belong here; "
                                                   "actions are compiled from the registered skills")
-    for parent in set(types.values()) - set(types) - {ROOT_TYPE}:
-        types[parent] = ROOT_TYPE  # PDDL: a type used only as a parent is implicitly an object type
     return head.items[1].text, types, predicates
+
+
+def _with_implicit_parents(types: dict[str, str]) -> dict[str, str]:
+    """PDDL: a type used only as a parent is implicitly an object type."""
+    return {**types, **{p: ROOT_TYPE for p in set(types.values()) - set(types) - {ROOT_TYPE}}}
 
 
 def _check_types(source: str, types: dict[str, str], predicates: dict[str, tuple[tuple[str, str], ...]]) -> None:
@@ -164,33 +168,74 @@ def available_planning_domains() -> list[str]:
     return sorted(p.parent.name for p in data_dir("domains").glob("*/domain.pddl"))
 
 
+def _folder(name_or_folder: str | Path) -> Path:
+    folder = domain_folder(name_or_folder)
+    if (folder / "domain.pddl").exists() or (folder / SCENE_FILE).is_file():
+        return folder
+    if is_domain_path(name_or_folder):
+        return domain_dir(name_or_folder)  # the one line saying what the folder lacks
+    raise UnknownNameError("domain", str(name_or_folder), available_planning_domains())
+
+
 def load_planning_domain(name_or_folder: str | Path) -> PlanningDomain:
-    """A domain by name (``kitchen``) or by folder holding ``domain.pddl`` and ``predicates.yaml``."""
-    folder = Path(name_or_folder)
-    if not (folder / "domain.pddl").exists():
-        folder = data_dir("domains") / str(name_or_folder)
-        if not (folder / "domain.pddl").exists():
-            raise UnknownNameError("domain", str(name_or_folder), available_planning_domains())
+    """A domain by name (``kitchen``) or by folder holding ``domain.pddl`` and ``predicates.yaml``. A folder
+    whose ``scene.yaml`` extends another domain extends that one's planning domain too: its own files (both
+    optional then) only add types, predicates and grounding tests -- so a user's lever beside the kitchen
+    declares ``(:types lever - articulated)`` and nothing of the kitchen's."""
+    return _load(_folder(name_or_folder), ())
+
+
+def _load(folder: Path, seen: tuple[Path, ...]) -> PlanningDomain:
+    base_folder = extended_folder(folder)
+    if base_folder is not None and base_folder in seen:
+        raise ConfigError(str(folder / SCENE_FILE), "extends", f"{base_folder} extends this domain again (a cycle)")
+    base = _load(base_folder, (*seen, folder.resolve())) if base_folder is not None else None
     pddl_path, tests_path = folder / "domain.pddl", folder / "predicates.yaml"
-    try:
-        name, types, predicates = parse_domain_pddl(read_text(pddl_path))
-    except PddlSyntaxError as err:
-        raise PlanningDomainError(str(pddl_path), str(err)) from None
+    if base is None or pddl_path.exists():
+        try:
+            name, types, predicates = parse_domain_pddl(read_text(pddl_path))
+        except PddlSyntaxError as err:
+            raise PlanningDomainError(str(pddl_path), str(err)) from None
+    else:
+        name, types, predicates = base.name, {}, {}
+    if base is not None:
+        types, predicates = _extended(str(pddl_path), base, types, predicates)
+    types = _with_implicit_parents(types)
     _check_types(str(pddl_path), types, predicates)
-    if not tests_path.exists():
+    if base is None and not tests_path.exists():
         raise PlanningDomainError(str(tests_path), "missing; every predicate needs a grounding test")
+    tests = {**(base.tests if base else {}), **(_read_tests(tests_path) if tests_path.exists() else {})}
+    _check_tests(str(tests_path), predicates, tests)
+    return PlanningDomain(name, types, predicates, tests, str(folder))
+
+
+def _extended(where: str, base: PlanningDomain, types: dict[str, str],
+              predicates: dict[str, tuple[tuple[str, str], ...]]) -> tuple[dict, dict]:
+    """The base's types and predicates with this file's added; redeclaring one differently is an error."""
+    for kind, own, theirs in (("type", types, base.types), ("predicate", predicates, base.predicates)):
+        for key, value in own.items():
+            if key in theirs and theirs[key] != value:
+                raise PlanningDomainError(where, f"{kind} '{key}' differs from the one in the domain this extends "
+                                                 f"({base.source}/domain.pddl); leave it out, it is inherited")
+    return {**base.types, **types}, {**base.predicates, **predicates}
+
+
+def _read_tests(tests_path: Path) -> dict[str, PredicateTest]:
     raw = read_yaml(tests_path) or {}
     if not isinstance(raw, dict):
         raise ConfigError(str(tests_path), "<top>", "expected a mapping: predicate name -> test")
-    tests = {p: from_dict(PredicateTest, t, f"{tests_path} ({p})") for p, t in raw.items()}
+    return {p: from_dict(PredicateTest, t, f"{tests_path} ({p})") for p, t in raw.items()}
+
+
+def _check_tests(where: str, predicates: dict[str, tuple[tuple[str, str], ...]],
+                 tests: dict[str, PredicateTest]) -> None:
     for pred in tests:
         if pred not in predicates:
-            raise ConfigError(str(tests_path), pred, f"not a predicate of domain.pddl ({sorted(predicates)})")
+            raise ConfigError(where, pred, f"not a predicate of domain.pddl ({sorted(predicates)})")
     for pred, params in predicates.items():
         if pred not in tests:
-            raise ConfigError(str(tests_path), pred, "missing; declare how this predicate is grounded")
+            raise ConfigError(where, pred, "missing; declare how this predicate is grounded")
         if tests[pred].joint is not None and len(params) != 1:
-            raise ConfigError(str(tests_path), pred, "a joint test needs a one-argument predicate")
+            raise ConfigError(where, pred, "a joint test needs a one-argument predicate")
         if (sweep := tests[pred].sweep) is not None:
-            _check_sweep(str(tests_path), pred, params, sweep, tests)
-    return PlanningDomain(name, types, predicates, tests, str(folder))
+            _check_sweep(where, pred, params, sweep, tests)

@@ -16,10 +16,11 @@ from functools import cache
 from pathlib import Path
 from typing import Literal
 
-from cip_tamp.errors import CipTampError, ConfigError, UnknownNameError
+from cip_tamp.errors import CipTampError, ConfigError
+from cip_tamp.paths import is_domain_path
 from cip_tamp.pddl import Atom, Formula, FormulaFold, Quantified, free_variables, parse_atom, parse_formula
 from cip_tamp.scene.conditions import JointFraction
-from cip_tamp.scene.domain import available_domains, domains_dir, load_domain
+from cip_tamp.scene.domain import available_domains, domain_dir, domains_dir, load_domain
 from cip_tamp.scene.planning_domain import PlanningDomain, load_planning_domain
 from cip_tamp.schema import from_dict, read_yaml, require
 from cip_tamp.sexpr import PddlSyntaxError
@@ -189,16 +190,16 @@ def check_entry(name: str, entry: SkillEntry, domain: str, where: str) -> SkillD
         if part not in parts:
             raise ConfigError(at, f"setup.{part}", f"unknown part '{part}'; known: {sorted(parts)}")
         setup.append((part, band_middle(joint_test(planning, predicate, at, f"setup.{part}"))))
-    return SkillDefinition(name, domain, entry.task or f"{domain}.{name}", entry.object_type, entry.part, direction,
+    return SkillDefinition(name, domain, entry.task or f"{Path(domain).name}.{name}", entry.object_type, entry.part, direction,
                            entry.success, beta, params, entry.object, entry.precondition, entry.add, entry.delete,
                            entry.horizon, entry.grasp_pitches, entry.demos, tuple(setup), where)
 
 
 def load_definitions(domain: str, path: str | Path | None = None) -> dict[str, SkillDefinition]:
     """The definitions of ``domain``: its ``skills.yaml``, or the file at ``path``; name → definition."""
-    file = Path(path) if path else domains_dir() / domain / DEFINITIONS_FILE
-    if path is None and domain not in available_domains():
-        raise UnknownNameError("domain", domain, available_domains())
+    folder = domain_dir(domain)  # a user's folder is kept as an absolute path: training may run elsewhere
+    domain = str(folder) if is_domain_path(domain) else domain
+    file = Path(path) if path else folder / DEFINITIONS_FILE
     if not file.exists():
         raise ConfigError(str(file), "<file>", "no such file of skill definitions")
     raw = read_yaml(file) or {}
