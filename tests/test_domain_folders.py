@@ -1,7 +1,7 @@
-"""``--domain PATH``: a domain folder the user made outside the package (a pip-installed user cannot write into
-its ``domains/``), accepted wherever a domain name is. The folder is the tutorial's (docs/your-first-skill.md,
-step 1): the kitchen ``extends``-ed with a lever ``add_objects``-ed, a two-line ``domain.pddl`` that extends the
-kitchen's planning domain, and the lever's skill definition."""
+"""``--domain PATH``: a domain folder the user made outside the package (a pip-installed user cannot write
+into its ``domains/``), accepted wherever a domain name is. The folder is the tutorial's (step 1 of
+docs/your-first-skill.md): the kitchen ``extends``-ed with a lever ``add_objects``-ed, a two-line
+``domain.pddl`` that extends the kitchen's planning domain, and the lever's skill definition."""
 
 from __future__ import annotations
 
@@ -30,7 +30,8 @@ def test_a_user_folder_plans_with_the_shipped_skills_by_path_and_by_folder_name(
     assert code == 0 and json.loads(out) == KITCHEN_PLAN, err
     problem = folder.parent / "p.pddl"  # a problem file names the folder's domain by the folder's name
     problem.write_text(f"(define (problem p) (:domain {folder.name}) (:goal (open drawer1)))\n")
-    code, out, err = run_cli(capsys, "plan", "--problem", str(problem), "--domain", f"./{folder.name}", "--json")
+    code, out, err = run_cli(capsys, "plan", "--problem", str(problem), "--domain", f"./{folder.name}",
+                             "--json")
     assert code == 0 and json.loads(out) == KITCHEN_PLAN, err
 
 
@@ -58,7 +59,7 @@ def test_a_user_folder_may_add_predicates_but_not_redeclare_the_bases(folder):
     assert load_planning_domain(folder).tests["pulled"].joint.at_least == 0.9
     (folder / "domain.pddl").write_text("(define (domain mine) (:types lever - articulated)\n"
                                         " (:predicates (open ?l - lever)))\n")
-    with pytest.raises(CipTampError, match="predicate 'open' differs from the one in the domain this extends") as err:
+    with pytest.raises(CipTampError, match="predicate 'open' differs from the one in the domain") as err:
         load_planning_domain(folder)
     assert "\n" not in str(err.value) and str(folder / "domain.pddl") in str(err.value)
 
@@ -89,12 +90,13 @@ def test_a_domain_path_that_is_not_a_domain_folder_is_one_line(tmp_path, capsys,
     out = ("--out", str(tmp_path / "out")) if name in ("run", "train") else ()
     missing = tmp_path / "no_such"
     assert_refused(capsys, name, "--domain", str(missing), *rest, *out,
-                   fragments=(f"domain '{missing}': no such folder; give a shipped domain's name or a folder",))
+                   fragments=(f"domain '{missing}': no such folder; give a shipped domain's name or",))
     assert_refused(capsys, name, "--domain", str(tmp_path), *rest, *out,
                    fragments=(f"domain '{tmp_path}': not a domain folder: it holds no scene.yaml",))
     assert not (tmp_path / "out").exists()
 
 
 def test_train_names_the_skills_a_user_folder_defines(folder, capsys, tmp_path):
-    assert_refused(capsys, "train", "--domain", str(folder), "--skill", "pull_levr", "--out", str(tmp_path / "run"),
+    assert_refused(capsys, "train", "--domain", str(folder), "--skill", "pull_levr",
+                   "--out", str(tmp_path / "run"),
                    fragments=("unknown skill of domain", "'pull_levr'; known: pull_lever", "Did you mean"))

@@ -23,7 +23,7 @@ def blocks(kind: str = "bash") -> list[str]:
 
 
 def cip_tamp_on_path(folder: Path) -> dict[str, str]:
-    """An environment whose ``cip-tamp`` is this interpreter's (and the worktree's package, via PYTHONPATH)."""
+    """An environment whose ``cip-tamp`` is this interpreter's (the worktree's package, via PYTHONPATH)."""
     folder.mkdir(parents=True, exist_ok=True)
     shim = folder / "cip-tamp"
     shim.write_text(f'#!/bin/sh\nexec "{sys.executable}" -m cip_tamp.cli.main "$@"\n')
@@ -32,8 +32,8 @@ def cip_tamp_on_path(folder: Path) -> dict[str, str]:
 
 
 def run_step(block: str, cwd: Path, env: dict[str, str], timeout: float = 300) -> subprocess.CompletedProcess:
-    return subprocess.run(["bash", "-euo", "pipefail", "-c", block], cwd=cwd, env=env, capture_output=True, check=False,
-                          text=True, timeout=timeout)
+    return subprocess.run(["bash", "-euo", "pipefail", "-c", block], cwd=cwd, env=env, capture_output=True,
+                          text=True, timeout=timeout, check=False)
 
 
 def make_domain_folder(cwd: Path) -> Path:

@@ -23,8 +23,8 @@ if TYPE_CHECKING:  # the planner is imported only once a goal has parsed
 
 def add_goal_arguments(parser: argparse.ArgumentParser, required: bool = True) -> None:
     parser.add_argument("--domain", type=domain_arg,
-                        help="a shipped domain's name, or a domain folder you made (a path, e.g. ./my_kitchen); "
-                             "default: the problem file's")
+                        help="a shipped domain's name, or a domain folder you made (a path, e.g. "
+                             "./my_kitchen); default: the problem file's")
     goal = parser.add_mutually_exclusive_group(required=required)
     goal.add_argument("--goal", action="append",
                       help='PDDL goal, e.g. "(open drawer1)" or "(and (open door1) (open drawer1))"; '

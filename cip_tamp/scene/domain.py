@@ -204,7 +204,7 @@ def extended_folder(folder: Path) -> Path | None:
         return None
     try:
         base_folder = _base_path(folder / SCENE_FILE, base).parent.resolve()
-    except UnknownNameError as err:
+    except CipTampError as err:
         raise ConfigError(str(folder / SCENE_FILE), "extends", str(err)) from None
     return None if base_folder == folder.resolve() else base_folder
 

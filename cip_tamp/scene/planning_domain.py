@@ -188,7 +188,8 @@ def load_planning_domain(name_or_folder: str | Path) -> PlanningDomain:
 def _load(folder: Path, seen: tuple[Path, ...]) -> PlanningDomain:
     base_folder = extended_folder(folder)
     if base_folder is not None and base_folder in seen:
-        raise ConfigError(str(folder / SCENE_FILE), "extends", f"{base_folder} extends this domain again (a cycle)")
+        raise ConfigError(str(folder / SCENE_FILE), "extends", f"{base_folder} extends this domain again "
+                                                               "(a cycle)")
     base = _load(base_folder, (*seen, folder.resolve())) if base_folder is not None else None
     pddl_path, tests_path = folder / "domain.pddl", folder / "predicates.yaml"
     if base is None or pddl_path.exists():
@@ -215,8 +216,9 @@ def _extended(where: str, base: PlanningDomain, types: dict[str, str],
     for kind, own, theirs in (("type", types, base.types), ("predicate", predicates, base.predicates)):
         for key, value in own.items():
             if key in theirs and theirs[key] != value:
-                raise PlanningDomainError(where, f"{kind} '{key}' differs from the one in the domain this extends "
-                                                 f"({base.source}/domain.pddl); leave it out, it is inherited")
+                raise PlanningDomainError(where, f"{kind} '{key}' differs from the one in the domain this "
+                                                 f"extends ({base.source}/domain.pddl); leave it out, it is "
+                                                 "inherited")
     return {**base.types, **types}, {**base.predicates, **predicates}
 
 

@@ -190,9 +190,10 @@ def check_entry(name: str, entry: SkillEntry, domain: str, where: str) -> SkillD
         if part not in parts:
             raise ConfigError(at, f"setup.{part}", f"unknown part '{part}'; known: {sorted(parts)}")
         setup.append((part, band_middle(joint_test(planning, predicate, at, f"setup.{part}"))))
-    return SkillDefinition(name, domain, entry.task or f"{Path(domain).name}.{name}", entry.object_type, entry.part, direction,
-                           entry.success, beta, params, entry.object, entry.precondition, entry.add, entry.delete,
-                           entry.horizon, entry.grasp_pitches, entry.demos, tuple(setup), where)
+    task = entry.task or f"{Path(domain).name}.{name}"  # a folder's name, not its path
+    return SkillDefinition(name, domain, task, entry.object_type, entry.part, direction, entry.success, beta,
+                           params, entry.object, entry.precondition, entry.add, entry.delete, entry.horizon,
+                           entry.grasp_pitches, entry.demos, tuple(setup), where)
 
 
 def load_definitions(domain: str, path: str | Path | None = None) -> dict[str, SkillDefinition]:
