@@ -70,7 +70,7 @@ def test_the_tutorial_trains_registers_plans_and_runs_the_new_skill_with_shipped
 @pytest.mark.slow
 def test_the_python_example_plans_and_runs_the_same_goal(tutorial):
     folder, env, _ = tutorial
-    skill = folder / "runs" / "pull_lever" / "best_skill"
+    skill = folder / "runs" / "pull_lever" / "skill"
     done = subprocess.run([sys.executable, str(EXAMPLE), str(folder / "my_kitchen"), "--skill", str(skill),
                            "--out", str(folder / "py_run")],
                           cwd=folder, env=env, capture_output=True, text=True, timeout=300, check=False)
