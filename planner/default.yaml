@@ -22,6 +22,7 @@ timing:
   acceleration_scale: 0.5    # fraction of the joint acceleration limits
 approach:
   pre_grasp_distance: 0.10   # m the pre-grasp is backed off along the approach axis
+  short_pre_grasp_distance: 0.05   # m tried when no pre-grasp that far is reachable (a handle facing away); 0: none
   retreat_distance: 0.10     # m the tail retreats along it after opening
   cartesian_step: 0.01       # m between IK points of the straight approach/retreat
   max_joint_step: 0.2        # rad: a larger jump between two IK points is a discontinuity

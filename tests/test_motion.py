@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import dataclasses
+
 import numpy as np
 import pinocchio as pin
 import pytest
@@ -17,6 +19,7 @@ from cip_tamp.motion import (
     PlanningTimeout,
     StartInCollision,
     disabled_pairs,
+    handle_grasp,
     load_profile,
     plan_head,
     plan_joint_path,
@@ -182,6 +185,28 @@ def test_unreachable_goal_fails_in_ik(panda, kitchen_scene):
     with pytest.raises(GoalUnreachable) as err:
         plan_head(kitchen_scene, np.array(panda.spec.home), far, FAST, seed=2)
     assert err.value.evidence.check == "ik"
+
+
+def test_a_head_to_a_handle_facing_away_falls_back_to_the_short_pre_grasp(panda):
+    """The door swung to its stop (105 deg): its handle's face looks away from the arm, and the
+    pre-grasp 10 cm behind this grasp is out of reach -- how close_door's heads failed in the open-start
+    kitchen. The grasp itself is reachable, so the head backs off the profile's short distance instead."""
+    scene = load_domain("kitchen").sample_scene(4)
+    cabinet, door = scene.part("door1")
+    q = {door.joint: door.open}
+    ps = PlanningScene(panda, scene, joint_positions={"cabinet1": q})
+    X_WG = handle_grasp(cabinet.link_poses(q)[door.handle_link], 0.0, -0.4, 0.0)  # the skills' grasp 0
+    allowed = frozenset({f"cabinet1/{door.handle_link}"})
+    home = np.array(panda.spec.home)
+    profile = PlannerProfile()
+    without = dataclasses.replace(profile, approach=dataclasses.replace(profile.approach, short_pre_grasp_distance=0.0))
+    with pytest.raises(GoalUnreachable) as err:
+        plan_head(ps, home, X_WG, without, allowed, seed=0)
+    assert err.value.evidence.check == "ik"
+    head = plan_head(ps, home, X_WG, profile, allowed, seed=0)
+    back = panda.forward_kinematics(head.q_pregrasp).translation - X_WG.translation
+    assert np.linalg.norm(back) == pytest.approx(profile.approach.short_pre_grasp_distance, abs=1e-3)
+    assert np.allclose(panda.forward_kinematics(head.q_grasp).translation, X_WG.translation, atol=1e-3)
 
 
 def test_joint_limit_margin_covers_the_safety_envelope():

@@ -8,8 +8,9 @@ frame they are the same arms in every randomised scene, so the initiation set
 which of them let the arm follow the part without a joint limit or a slip; the "head" ablations take
 one uniformly. Reachability is checked here, lazily, with what the executor's head needs besides the
 transit: grasp and pre-grasp collision-free, the motion profile's joint-limit margin inside the
-limits, and the straight approach between them feasible (:func:`~cip_tamp.motion.approach_path`) --
-the start configuration is that approach's end, so a training start is one the executor can reach.
+limits, and the straight approach between them feasible (:func:`~cip_tamp.motion.approach_path`; at the
+profile's pre-grasp distance, else at its short fallback, as the head tries them) -- the start
+configuration is that approach's end, so a training start is one the executor can reach.
 """
 
 from __future__ import annotations
@@ -67,9 +68,12 @@ def object_grasps(handle: Link, pitches: tuple[float, ...] = (0.0,)) -> list[Obj
     return [ObjectGrasp(handle_grasp(pin.SE3.Identity(), *params), width) for params in candidate_params(pitches)]
 
 
-def pregrasp(scene: PlanningScene, profile: PlannerProfile, X_WG: pin.SE3, q_grasp: np.ndarray) -> np.ndarray:
-    """The pre-grasp on the grasp's IK branch: backed off along the approach axis, seeded from ``q_grasp``."""
-    return solve_ik(scene.robot, pregrasp_pose(X_WG, profile), q_grasp, config=IKConfig(restarts=1, solutions=1))[0].q
+def pregrasp(scene: PlanningScene, profile: PlannerProfile, X_WG: pin.SE3, q_grasp: np.ndarray,
+             distance: float | None = None) -> np.ndarray:
+    """The pre-grasp on the grasp's IK branch: backed off along the approach axis (``distance``, default the
+    profile's), seeded from ``q_grasp``."""
+    X_WP = pregrasp_pose(X_WG, profile, distance)
+    return solve_ik(scene.robot, X_WP, q_grasp, config=IKConfig(restarts=1, solutions=1))[0].q
 
 
 def _usable(scene: PlanningScene, q: np.ndarray, margin: float, allowed: frozenset[str]) -> bool:
@@ -88,20 +92,21 @@ def start_grasp(scene: PlanningScene, profile: PlannerProfile, X_WH: pin.SE3, al
         sols = grasp_solutions(scene, X_WG, ReachConfig(rank=ranked))  # the executor's IK for its candidates
     except NoIKSolution:
         return None
-    for sol in sols:
-        if not _usable(scene, sol.q, margin, allowed):
-            continue
-        try:
-            q_pre = pregrasp(scene, profile, X_WG, sol.q)
-        except NoIKSolution:
-            continue
-        if not _usable(scene, q_pre, margin, frozenset()):
-            continue
-        try:
-            line = approach_path(scene, q_pre, X_WG, profile, allowed)
-        except ApproachBlocked:
-            continue
-        return StartGrasp(i, params, X_WG, line[-1], q_pre)
+    for distance in profile.approach.pre_grasp_distances:  # as the head tries them: the short one last
+        for sol in sols:
+            if not _usable(scene, sol.q, margin, allowed):
+                continue
+            try:
+                q_pre = pregrasp(scene, profile, X_WG, sol.q, distance)
+            except NoIKSolution:
+                continue
+            if not _usable(scene, q_pre, margin, frozenset()):
+                continue
+            try:
+                line = approach_path(scene, q_pre, X_WG, profile, allowed, distance=distance)
+            except ApproachBlocked:
+                continue
+            return StartGrasp(i, params, X_WG, line[-1], q_pre)
     return None
 
 

@@ -73,9 +73,10 @@ def approach_axis(profile: PlannerProfile) -> np.ndarray:
     return a / np.linalg.norm(a)
 
 
-def pregrasp_pose(X_WG: pin.SE3, profile: PlannerProfile) -> pin.SE3:
-    """The grasp backed off by the profile's pre-grasp distance along its approach axis."""
-    return X_WG * pin.SE3(np.eye(3), -profile.approach.pre_grasp_distance * approach_axis(profile))
+def pregrasp_pose(X_WG: pin.SE3, profile: PlannerProfile, distance: float | None = None) -> pin.SE3:
+    """The grasp backed off along its approach axis by ``distance`` (default: the profile's pre-grasp distance)."""
+    d = profile.approach.pre_grasp_distance if distance is None else distance
+    return X_WG * pin.SE3(np.eye(3), -d * approach_axis(profile))
 
 
 def _inside(robot: RobotModel, margin: float) -> RobotModel:
@@ -122,17 +123,19 @@ def cartesian_line(scene: PlanningScene, q0: np.ndarray, X_WG0: pin.SE3, offset_
 
 
 def approach_path(scene: PlanningScene, q_pregrasp: np.ndarray, X_WG: pin.SE3, profile: PlannerProfile,
-                  allowed_contact: frozenset[str] = frozenset(), evidence: PlanningEvidence | None = None) -> np.ndarray:
-    """The head's straight approach from the pre-grasp configuration to grasp ``X_WG``, as joint
-    waypoints (the last is the grasp configuration the head ends in); raises :class:`ApproachBlocked`
-    carrying ``evidence`` (by default: this call's inputs).
+                  allowed_contact: frozenset[str] = frozenset(), evidence: PlanningEvidence | None = None,
+                  distance: float | None = None) -> np.ndarray:
+    """The head's straight approach from the pre-grasp configuration (``distance`` back, default the
+    profile's) to grasp ``X_WG``, as joint waypoints (the last is the grasp configuration the head ends
+    in); raises :class:`ApproachBlocked` carrying ``evidence`` (by default: this call's inputs).
 
     Why public: training starts must be grasps the executor's head can reach the same way."""
     q_pregrasp = np.asarray(q_pregrasp, dtype=float)
-    d = profile.approach.pre_grasp_distance * approach_axis(profile)
+    d = profile.approach.pre_grasp_distance if distance is None else distance
     if evidence is None:
         evidence = PlanningEvidence(q_pregrasp, X_WG, "approach", "not run", 0.0, 0)
-    return cartesian_line(scene, q_pregrasp, pregrasp_pose(X_WG, profile), d, profile, allowed_contact, evidence)
+    return cartesian_line(scene, q_pregrasp, pregrasp_pose(X_WG, profile, d), d * approach_axis(profile), profile,
+                          allowed_contact, evidence)
 
 
 def _ik_candidates(scene: PlanningScene, targets: Sequence[pin.SE3], q_seed: np.ndarray, profile: PlannerProfile,
@@ -183,11 +186,27 @@ def plan_head(scene: PlanningScene, q_current: np.ndarray, X_WG: pin.SE3 | Seque
     pre-grasps are tried in turn and the last failure is raised if none works. ``allowed_contact``
     names scene links (``object/link``) the approach may touch (e.g. the handle). ``q_grasp``, if
     given, is tried first as the grasp's IK branch (the configuration a skill was trained to start from).
+    Only if no pre-grasp at the profile's distance works are they tried at its short fallback (a handle
+    facing away from the arm); the first distance's failure is the one raised.
     """
+    failure: MotionPlanningError | None = None
+    for distance in profile.approach.pre_grasp_distances:
+        try:
+            return _plan_head_at(scene, q_current, X_WG, profile, allowed_contact, seed, q_grasp, distance)
+        except MotionPlanningError as err:
+            failure = failure or err
+    assert failure is not None
+    raise failure
+
+
+def _plan_head_at(scene: PlanningScene, q_current: np.ndarray, X_WG: pin.SE3 | Sequence[pin.SE3],
+                  profile: PlannerProfile, allowed_contact: frozenset[str], seed: int, q_grasp: np.ndarray | None,
+                  distance: float) -> HeadPlan:
+    """:func:`plan_head` with the pre-grasps ``distance`` back."""
     t0 = time.perf_counter()
     q_current = np.asarray(q_current, dtype=float)
     grasps = [X_WG] if isinstance(X_WG, pin.SE3) else list(X_WG)
-    pregrasps = [pregrasp_pose(X, profile) for X in grasps]
+    pregrasps = [pregrasp_pose(X, profile, distance) for X in grasps]
 
     def evidence(check: str, status: str = "not run", pairs: tuple = ()) -> PlanningEvidence:
         return PlanningEvidence(q_current, X_WG, check, status, time.perf_counter() - t0, seed, pairs)
@@ -199,7 +218,7 @@ def plan_head(scene: PlanningScene, q_current: np.ndarray, X_WG: pin.SE3 | Seque
             failure = GoalInCollision(evidence("goal", pairs=tuple(scene.checker.colliding_pairs(sol.q))), "pre-grasp")
             continue
         try:
-            line = approach_path(scene, sol.q, grasps[i], profile, allowed_contact, evidence("approach"))
+            line = approach_path(scene, sol.q, grasps[i], profile, allowed_contact, evidence("approach"), distance)
             path = plan_joint_path(scene, q_current, sol.q, profile, seed)
         except (ApproachBlocked, GoalInCollision) as err:  # this IK branch is unusable: try the next
             failure = err

@@ -53,6 +53,9 @@ class ApproachConfig:
     """Head and tail geometry: back-off along the approach axis and the Cartesian step of the line."""
 
     pre_grasp_distance: float = 0.10
+    # m: the shorter back-off a head falls back to when no pre-grasp at pre_grasp_distance is reachable (a
+    # handle facing away from the arm, e.g. on a door swung wide open, puts it out of reach); 0: none
+    short_pre_grasp_distance: float = 0.05
     retreat_distance: float = 0.10
     cartesian_step: float = 0.01
     max_joint_step: float = 0.2
@@ -62,6 +65,13 @@ class ApproachConfig:
         for name in ("pre_grasp_distance", "retreat_distance", "cartesian_step", "max_joint_step"):
             require(getattr(self, name) > 0, name, "expected a positive number")
         require(sum(a * a for a in self.approach_axis) > 0.5, "approach_axis", "expected a unit vector")
+        require(self.short_pre_grasp_distance >= 0.0, "short_pre_grasp_distance", "expected 0 (none) or a distance")
+
+    @property
+    def pre_grasp_distances(self) -> tuple[float, ...]:
+        """The back-offs a head tries, in order: the full one, then the fallback if it is shorter."""
+        short = self.short_pre_grasp_distance
+        return (self.pre_grasp_distance,) + ((short,) if 0.0 < short < self.pre_grasp_distance else ())
 
 
 @dataclass(frozen=True)
