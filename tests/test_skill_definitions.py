@@ -67,6 +67,9 @@ def test_the_direction_follows_from_beta():
     ({"add": ["(open ?o)"], "delete": []}, "add[0]"),  # adds what β excludes
     ({"direction": "open"}, "direction"),  # β closes the drawer
     ({"setup": {"door1": "ajarr"}}, "setup.door1"),
+    ({"setup": {"door1": [0.9, 0.6]}}, "setup.door1"),  # an inverted range
+    ({"setup": {"door1": [0.6, 1.2]}}, "setup.door1"),  # past the open end
+    ({"setup": {"door1": [0.6, 0.8, 1.0]}}, "setup.door1"),  # neither a fraction nor [low, high]
     ({"horizon": 5}, "horizon"),
     ({"colour": "red"}, "colour"),  # unknown key
 ])
@@ -96,6 +99,27 @@ def test_the_good_definition_of_those_loads_from_a_file_the_user_names(tmp_path)
     d = resolve_task("", "kitchen", "close_drawer", file)
     assert (d.task, d.direction, d.success_test, d.source) == ("kitchen.close_drawer", "close",
                                                               JointFraction(at_most=0.05), str(file))
+
+
+def test_a_setup_range_is_drawn_anew_at_every_reset(tmp_path):
+    """``setup: {door1: [low, high]}``: each episode starts the door somewhere else in the range, so a
+    skill trains over the start states it will meet (a fraction or a predicate stays one state)."""
+    file = tmp_path / "my_skills.yaml"
+    file.write_text(yaml.safe_dump({"close_door": {
+        "object_type": "door", "part": "door1", "success": "closed", "precondition": ["(not (closed ?o))"],
+        "add": ["(closed ?o)"], "delete": ["(open ?o)"], "setup": {"door1": [0.7, 1.0], "drawer1": 0.0}}}))
+    definition = resolve_task("", "kitchen", "close_door", file)
+    assert definition.setup == (("door1", (0.7, 1.0)), ("drawer1", 0.0))
+    env = CipEnv(definition, "e2e")
+    try:
+        starts = []
+        for seed in range(4):
+            env.reset(seed=seed)
+            starts.append(env.fraction())
+    finally:
+        env.close()
+    assert all(0.7 <= f <= 1.0 for f in starts), starts
+    assert len({round(f, 3) for f in starts}) == 4, starts
 
 
 def test_progress_is_signed_towards_beta():

@@ -16,8 +16,8 @@ v1: actions are read in the hand's axes by default (v0 read them in the robot ba
 longer registered). ``render_mode="rgb_array"``: :meth:`CipEnv.render` is a 320x240 overview camera image.
 
 Reset (``options`` may pin ``scene_seed``): a scene drawn from the domain, in the scene file's ``initial``
-state (``docs/scenes.md``), the parts the definition's ``setup`` names put in the middle of their
-predicate's band over it, then the start: at home with the hand open (``e2e``), or at a grasp on the
+state (``docs/scenes.md``), the parts the definition's ``setup`` names put over it (in the middle of a
+predicate's band, at a fraction, or anywhere in a range drawn anew), then the start: at home with the hand open (``e2e``), or at a grasp on the
 handle chosen uniformly or by the initiation set (UCB while ``learn_initiation``, else the grasp with
 the best smoothed success rate so far, see
 :meth:`~cip_tamp.cip.initiation.GraspInitiationSet.ranked_by_success`), with naive or ranked IK, reached by ``start_mode`` (see :mod:`cip_tamp.learning.head`) and closed. With
@@ -151,7 +151,8 @@ class CipEnv(gym.Env):
     def _reset_scene(self, scene_seed: int) -> None:
         self.world.reset(seed=scene_seed)
         self._bind_scene()
-        for name, fraction in self.task.setup:
+        for name, value in self.task.setup:  # a range: drawn anew each reset, from the env's seeded RNG
+            fraction = float(self.np_random.uniform(*value)) if isinstance(value, tuple) else value
             _, part = self.world.scene.part(name)
             self.world.set_object_joint(name, part.closed + fraction * (part.open - part.closed))
         self.loop.reset()

@@ -20,8 +20,9 @@ from cip_tamp.errors import CipTampError, ConfigError, UnknownNameError
 from cip_tamp.pddl import Atom, Formula, FormulaFold, Quantified, free_variables, parse_atom, parse_formula
 from cip_tamp.scene.conditions import JointFraction
 from cip_tamp.scene.domain import available_domains, domains_dir, load_domain
+from cip_tamp.scene.params import Value, check_value, hi
 from cip_tamp.scene.planning_domain import PlanningDomain, load_planning_domain
-from cip_tamp.schema import from_dict, read_yaml, require
+from cip_tamp.schema import InvalidField, from_dict, read_yaml, require
 from cip_tamp.sexpr import PddlSyntaxError
 
 Direction = Literal["open", "close", "band"]
@@ -45,7 +46,9 @@ class SkillEntry:
     horizon: int = 100  # control steps (20 Hz) of one episode from a grasp
     grasp_pitches: tuple[float, ...] = (0.0,)  # rad along the bar, see learning.grasps.candidate_params
     demos: int = 10  # expert demonstrations for the ablations that use them
-    setup: dict[str, str] = field(default_factory=dict)  # part -> joint-tested predicate made true at reset
+    # part -> at every reset: a joint-tested predicate (its band's middle), a fraction of travel, or a
+    # [low, high] range of fractions drawn anew (a skill then trains over the start states it meets)
+    setup: dict[str, str | Value] = field(default_factory=dict)
 
     def __post_init__(self) -> None:
         require(self.horizon >= 10, "horizon", "expected at least 10 control steps")
@@ -73,7 +76,7 @@ class SkillDefinition:
     horizon: int
     grasp_pitches: tuple[float, ...]
     demos: int
-    setup: tuple[tuple[str, float], ...]  # (part, fraction of travel) set at reset
+    setup: tuple[tuple[str, Value], ...]  # (part, fraction of travel or a range drawn per reset) set at reset
     source: str = ""
 
     @property
@@ -160,6 +163,21 @@ def _disjoint(a: JointFraction, b: JointFraction) -> bool:
     return low > high
 
 
+def _setup_value(planning: PlanningDomain, part: str, value: str | Value, parts: list[str], at: str) -> Value:
+    """A setup entry as a fraction of travel or a range of them: a predicate stands for its band's middle."""
+    where = f"setup.{part}"
+    if part not in parts:
+        raise ConfigError(at, where, f"unknown part '{part}'; known: {sorted(parts)}")
+    if isinstance(value, str):
+        return band_middle(joint_test(planning, value, at, where))
+    try:
+        check_value(value, where, minimum=0.0, strict=False)
+        require(hi(value) <= 1.0, where, f"expected fractions of travel in [0, 1] (0 closed, 1 open), got {value}")
+    except InvalidField as err:
+        raise ConfigError(at, where, err.problem) from None
+    return value
+
+
 def check_entry(name: str, entry: SkillEntry, domain: str, where: str) -> SkillDefinition:
     """The entry against its domain: types, part, predicates, β and effects; ConfigError naming the field."""
     planning = load_planning_domain(domain)
@@ -184,14 +202,10 @@ def check_entry(name: str, entry: SkillEntry, domain: str, where: str) -> SkillD
         raise ConfigError(at, "add", "a skill needs at least one add or delete effect")
     _check_formulas(entry, planning, params, at)
     _check_effects(entry, planning, beta, at)
-    setup = []
-    for part, predicate in entry.setup.items():
-        if part not in parts:
-            raise ConfigError(at, f"setup.{part}", f"unknown part '{part}'; known: {sorted(parts)}")
-        setup.append((part, band_middle(joint_test(planning, predicate, at, f"setup.{part}"))))
+    setup = tuple((part, _setup_value(planning, part, value, parts, at)) for part, value in entry.setup.items())
     return SkillDefinition(name, domain, entry.task or f"{domain}.{name}", entry.object_type, entry.part, direction,
                            entry.success, beta, params, entry.object, entry.precondition, entry.add, entry.delete,
-                           entry.horizon, entry.grasp_pitches, entry.demos, tuple(setup), where)
+                           entry.horizon, entry.grasp_pitches, entry.demos, setup, where)
 
 
 def load_definitions(domain: str, path: str | Path | None = None) -> dict[str, SkillDefinition]:
