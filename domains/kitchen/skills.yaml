@@ -2,7 +2,7 @@
 # trains one; the skill file it writes takes its PDDL and its success test beta from here.
 # Door and drawer handles are met from 0.3 rad above as well as level (see domains/door/skills.yaml).
 # setup: parts put inside a predicate's band (its middle) at every reset, e.g. the door open so the
-# drawer behind it can move.
+# drawer behind it can move; a [low, high] range of fractions is drawn anew at every reset.
 open_door:
   task: open_door
   object_type: door
@@ -53,6 +53,10 @@ close_door:
   add: ["(closed ?o)"]
   delete: ["(open ?o)"]
   horizon: 100
-  grasp_pitches: [0.0, 0.3]
+  # 1.5: from above, nearly along the bar. Wide open (95-105 deg, the cabinet turned up to 10 deg more)
+  # the handle's face looks away from the arm: of 20 kitchen scenes at 105 deg, 11 have a training start
+  # among pitches 0 and 0.3, 17 with 1.5 added (at 100 deg 15 and 18; -0.3 adds none to these).
+  grasp_pitches: [0.0, 0.3, 1.5]
   demos: 10
-  setup: {door1: open}
+  # over the whole `open` band it meets (open_door leaves it there; kitchen_open starts at 0.85-1.0)
+  setup: {door1: [0.8, 1.0]}
