@@ -18,7 +18,9 @@ from cip_tamp.cip.grasps import FEATURES, ObjectGrasp
 from cip_tamp.cip.initiation import GraspInitiationSet, InitiationDataError
 from cip_tamp.cip.reachability import ReachConfig, reachable_grasps
 from cip_tamp.control import ControlLoop, Reason, Verdict
-from cip_tamp.motion import PlanningScene
+from cip_tamp.learning.grasps import object_grasps, start_grasp
+from cip_tamp.motion import PlannerProfile, PlanningScene
+from cip_tamp.scene import load_domain
 from cip_tamp.world import World
 
 PARTS = {"door": "door1", "drawer": "drawer1", "slide": "slide1", "lever": "lever1"}
@@ -61,6 +63,24 @@ def test_grasps_follow_the_object_and_naive_ik_is_no_better(panda):
         assert panda.forward_kinematics(r.ik.q).isApprox(X_WO * grasps[r.index].X_OG, 1e-4)
     best_naive = {r.index: r.score for r in naive}
     assert all(r.score >= best_naive[r.index] - 1e-12 for r in ranked if r.index in best_naive)
+
+
+def test_the_grasps_a_skill_trains_from_are_reachable_where_the_executor_ranks_them(panda):
+    """Training starts (learning.grasps.start_grasp) and the head let the hand touch the handle it grasps;
+    the executor's ranking of a skill's own grasps must too, or a grasp the skill trained from is refused
+    as colliding: close_door's grasps from above (pitch 1.5), the door at its stop, the only ones left."""
+    scene = load_domain("kitchen").sample_scene(6)
+    cabinet, door = scene.part("door1")
+    q = {door.joint: door.open}
+    ps = PlanningScene(panda, scene, joint_positions={"cabinet1": q})
+    X_WH = cabinet.link_poses(q)[door.handle_link]
+    pitches = (0.0, 0.3, 1.5)
+    grasps = object_grasps(cabinet.articulation.link(door.handle_link), pitches)
+    allowed = frozenset({f"cabinet1/{door.handle_link}"})
+    starts = {i for i in range(len(grasps)) if start_grasp(ps, PlannerProfile(), X_WH, allowed, True, i, pitches)}
+    ranked = {r.index for r in reachable_grasps(ps, grasps, X_WH, allowed=allowed).reachable}
+    assert starts and starts <= ranked, (starts, ranked)
+    assert not starts & {r.index for r in reachable_grasps(ps, grasps, X_WH).reachable}  # the handle touched
 
 
 def test_ucb_finds_the_best_arm_of_a_synthetic_bandit():

@@ -65,10 +65,13 @@ def grasp_solutions(scene: PlanningScene, X_WG: pin.SE3, config: ReachConfig = R
 
 
 def reachable_grasps(scene: PlanningScene, grasps: Sequence[ObjectGrasp], X_WO: pin.SE3,
-                     config: ReachConfig = ReachConfig(), q_start: np.ndarray | None = None) -> Reachability:
+                     config: ReachConfig = ReachConfig(), q_start: np.ndarray | None = None,
+                     allowed: frozenset[str] = frozenset()) -> Reachability:
     """Grasps at object pose ``X_WO`` with a free in-limit IK solution, best-scored first.
 
     The planning scene must be synced to the objects' joint positions; the fingers are open there.
+    ``allowed`` names scene links (``object/link``) the hand may touch at the grasp: the handle grasped,
+    as the head and training's start grasps allow (a hand over a bar's end rests on its post).
     """
     out, rejected = [], {"ik": 0, "collision": 0}
     for i, grasp in enumerate(grasps):
@@ -78,7 +81,8 @@ def reachable_grasps(scene: PlanningScene, grasps: Sequence[ObjectGrasp], X_WO: 
         except NoIKSolution:
             rejected["ik"] += 1
             continue
-        free = next((s for s in solutions if scene.is_free(s.q)), None)
+        free = next((s for s in solutions if scene.is_free(s.q) or (allowed and not scene.colliding_pairs(s.q, allowed))),
+                    None)
         if free is None:
             rejected["collision"] += 1
             continue

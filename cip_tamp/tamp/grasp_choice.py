@@ -44,7 +44,8 @@ def ranked_grasps(world: World, scene: PlanningScene, skill: CIP, part: str,
         obj, pt = world.scene.part(part)
         X_WO = world.link_pose(obj.name, pt.handle_link)
         home = np.asarray(world.robot.spec.home, dtype=float)  # the head finds its own IK branch
-        reach = reachable_grasps(scene, initiation.grasps, X_WO, q_start=home)
+        handle = frozenset({f"{obj.name}/{pt.handle_link}"})  # touched as the head and training allow
+        reach = reachable_grasps(scene, initiation.grasps, X_WO, q_start=home, allowed=handle)
         by_index = {r.index: r for r in reach.reachable if ("skill", r.index) not in tried}
         rate = initiation.success_rates()
         ranked = [Candidate(by_index[i], ("skill", i), float(rate[i]))
