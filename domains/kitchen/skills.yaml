@@ -53,10 +53,10 @@ close_door:
   add: ["(closed ?o)"]
   delete: ["(open ?o)"]
   horizon: 100
-  # 1.5: from above, nearly along the bar. Wide open (95-105 deg, the cabinet turned up to 10 deg more)
-  # the handle's face looks away from the arm: of 20 kitchen scenes at 105 deg, 11 have a training start
-  # among pitches 0 and 0.3, 17 with 1.5 added (at 100 deg 15 and 18; -0.3 adds none to these).
-  grasp_pitches: [0.0, 0.3, 1.5]
+  # 1.57: from straight above, along the bar. Wide open (95-105 deg, the cabinet turned up to 10 deg
+  # more) the handle's face looks away from the arm: of 20 kitchen scenes at 105 deg, 11 have a training
+  # start among pitches 0 and 0.3, 18 with 1.57 added (1.5: 17; at 100 deg 15 and 18; -0.3 adds none).
+  grasp_pitches: [0.0, 0.3, 1.57]
   demos: 10
   # over the whole `open` band it meets (open_door leaves it there; kitchen_open starts at 0.85-1.0)
   setup: {door1: [0.8, 1.0]}
