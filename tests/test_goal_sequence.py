@@ -50,6 +50,18 @@ def test_each_goal_is_planned_from_the_world_the_previous_goal_left(tmp_path):
 
 
 @pytest.mark.slow
+def test_the_shipped_skills_open_the_kitchen_and_close_it_again(tmp_path):
+    """Four steps in one world: the door, then the drawer behind it; the drawer shut first (it stands in
+    the door's way), then the door."""
+    out = _run(tmp_path, "--goal", "(open drawer1)", "--goal", "(and (closed drawer1) (closed door1))")
+    assert out.returncode == 0, out.stdout + out.stderr
+    report = json.loads((tmp_path / "run" / "report.json").read_text())
+    assert report["success"] and not report["unexpected_contacts"]
+    assert [[s["action"] for s in g["steps"]] for g in report["goals"]] == [
+        ["open_door door1", "open_drawer drawer1"], ["close_drawer drawer1 door1", "close_door door1"]]
+
+
+@pytest.mark.slow
 def test_the_first_goal_that_fails_stops_the_run_and_is_named(tmp_path):
     """(closed door1) holds in the reset kitchen, so it passes the check up front; once goal 1 opened the
     door no registered skill (the opening ones only) closes it again: goal 2 fails, goal 3 never runs,

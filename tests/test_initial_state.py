@@ -5,12 +5,14 @@ The open-start kitchen (``domains/kitchen_open``) ``extends`` the kitchen with d
 from __future__ import annotations
 
 import json
+import shutil
 from pathlib import Path
 
 import pytest
 from cli_fixtures import assert_refused, own_data_folder, run_cli
 
 from cip_tamp.errors import ConfigError
+from cip_tamp.paths import data_dir
 from cip_tamp.scene import load_domain
 from cip_tamp.world import World
 
@@ -88,9 +90,29 @@ def test_an_initial_state_whose_parts_intersect_is_refused(tmp_path, initial, ov
         World.from_domain(load_domain(path), seed=0).close()
 
 
-def test_closing_the_open_kitchen_is_refused_without_close_skills(capsys):
+def test_closing_the_open_kitchen_is_refused_without_close_skills(capsys, tmp_path):
+    """A library of the opening skills only: no skill adds (closed door1), so nothing runs."""
+    for name in ("open_door", "open_drawer"):
+        shutil.copytree(data_dir("skills") / name, tmp_path / "skills" / name)
     assert_refused(capsys, "plan", "--domain", "kitchen_open", "--goal", "(closed door1)",
-                   fragments=("adds (closed door1)",))
+                   "--skills", str(tmp_path / "skills"), fragments=("adds (closed door1)",))
+
+
+def test_closing_the_open_kitchen_plans_the_drawer_then_the_door(capsys):
+    code, out, err = run_cli(capsys, "plan", "--domain", "kitchen_open", "--goal", "(closed door1)")
+    assert (code, out) == (0, "close_drawer drawer1 door1\nclose_door door1\n"), err
+
+
+@pytest.mark.slow
+def test_the_open_kitchen_closes_with_the_shipped_skills(capsys):
+    """The shipped close skills: the open drawer is in the door's way, so it is shut first, then the
+    door (started anywhere in 0.85-1.0 of its travel), in two scenes."""
+    code, out, err = run_cli(capsys, "evaluate", "--domain", "kitchen_open", "--goal", "(closed door1)",
+                             "--scenes", "2", "--seed", "0", "--json")
+    assert code == 0, err
+    result = json.loads(out)
+    assert result["success_rate"] == 1.0, result["failures"]
+    assert result["runs_with_unexpected_contacts"] == 0
 
 
 def test_a_goal_the_initial_state_satisfies_runs_zero_steps(capsys, tmp_path):

@@ -64,10 +64,15 @@ SHIPPED = sorted((Path(__file__).parents[1] / "skills").glob("**/skill.yaml"))
 @pytest.mark.parametrize("path", SHIPPED, ids=lambda p: p.parent.name if p.parent.parent.name == "skills"
                          else f"{p.parent.parent.name}/{p.parent.name}")
 def test_a_shipped_skill_says_how_its_actions_are_read(path):
-    """The shipped skills were trained in world axes without a stiffness floor; each file says so itself
-    rather than by the absence of a reading, and loads with its hashes intact."""
+    """The opening skills were trained in world axes without a stiffness floor, the closing ones (trained
+    later) in the hand's axes with the floor of 10; each file says so itself rather than by the absence of
+    a reading, and loads with its hashes intact."""
     assert "config" in yaml.safe_load(path.read_text())["action"], "reading left to the default"
-    assert load_skill(path.parent).spec.action.config == ActionConfig(frame="world", min_stiffness=0.0)
+    config = load_skill(path.parent).spec.action.config
+    if path.parent.name.startswith("close_"):
+        assert (config.frame, config.min_stiffness) == ("tcp", 10.0)
+    else:
+        assert config == ActionConfig(frame="world", min_stiffness=0.0)
 
 
 def test_skill_without_weights(tmp_path):
