@@ -41,7 +41,7 @@ def _shape_points(geometry: Box | Cylinder) -> np.ndarray:
     return np.stack([geometry.radius * np.cos(angle), geometry.radius * np.sin(angle), z], -1).reshape(-1, 3)
 
 
-def _surface_points(links: list[Link], poses: Mapping[str, pin.SE3]) -> np.ndarray:
+def surface_points(links: list[Link], poses: Mapping[str, pin.SE3]) -> np.ndarray:
     """World points on the surfaces of ``links`` posed at ``poses``."""
     out = []
     for link in links:
@@ -51,18 +51,20 @@ def _surface_points(links: list[Link], poses: Mapping[str, pin.SE3]) -> np.ndarr
     return np.concatenate(out) if out else np.zeros((0, 3))
 
 
-def _inside(geometry: Box | Cylinder, p_S: np.ndarray) -> bool:
+def _inside(geometry: Box | Cylinder, p_S: np.ndarray, margin: float) -> bool:
     if isinstance(geometry, Box):
-        return bool(np.any(np.all(np.abs(p_S) < np.asarray(geometry.size) / 2, axis=1)))
-    radial = np.linalg.norm(p_S[:, :2], axis=1) < geometry.radius
-    return bool(np.any(radial & (np.abs(p_S[:, 2]) < geometry.length / 2)))
+        return bool(np.any(np.all(np.abs(p_S) < np.asarray(geometry.size) / 2 + margin, axis=1)))
+    radial = np.linalg.norm(p_S[:, :2], axis=1) < geometry.radius + margin
+    return bool(np.any(radial & (np.abs(p_S[:, 2]) < geometry.length / 2 + margin)))
 
 
-def _inside_any(links: list[Link], poses: Mapping[str, pin.SE3], points_W: np.ndarray) -> bool:
+def inside_any(links: list[Link], poses: Mapping[str, pin.SE3], points_W: np.ndarray,
+               margin: float = 0.0) -> bool:
+    """Whether any of the world points lies inside one of the links' shapes grown by ``margin``."""
     for link in links:
         for s in link.shapes:
             X_SW = (poses[link.name] * s.X_LS).inverse()
-            if _inside(s.geometry, points_W @ X_SW.rotation.T + X_SW.translation):
+            if _inside(s.geometry, points_W @ X_SW.rotation.T + X_SW.translation, margin):
                 return True
     return False
 
@@ -102,8 +104,8 @@ def sweep_stop(moving: tuple[SceneObject, Part], obstacle: tuple[SceneObject, Pa
     q_m = {j.name: positions.get(j.name, 0.0) for j in m_obj.articulation.movable_joints}
     q_o = {j.name: positions.get(j.name, 0.0) for j in o_obj.articulation.movable_joints}
     o_links, o_poses = _links(obstacle), o_obj.link_poses(q_o)
-    o_points, m_links = _surface_points(o_links, o_poses), _links(moving)
-    m_points_L = {link.name: _surface_points([link], {link.name: pin.SE3.Identity()}) for link in m_links}
+    o_points, m_links = surface_points(o_links, o_poses), _links(moving)
+    m_points_L = {link.name: surface_points([link], {link.name: pin.SE3.Identity()}) for link in m_links}
     start, end = (0.0, 1.0) if opening else (1.0, 0.0)
     if not _within_reach(moving, q_m, m_points_L, o_points):
         return end
@@ -112,9 +114,9 @@ def sweep_stop(moving: tuple[SceneObject, Part], obstacle: tuple[SceneObject, Pa
         """Either part's surface points inside the other's shapes, ``moving`` at ``fraction``."""
         at = m_part.closed + fraction * (m_part.open - m_part.closed)
         m_poses = m_obj.link_poses(dict(q_m, **{m_part.joint: at}))
-        if _inside_any(m_links, m_poses, o_points):
+        if inside_any(m_links, m_poses, o_points):
             return True
-        return _inside_any(o_links, o_poses, _posed(m_points_L, m_poses))
+        return inside_any(o_links, o_poses, _posed(m_points_L, m_poses))
 
     if hits(start):
         return start
