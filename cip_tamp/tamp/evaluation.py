@@ -21,7 +21,8 @@ from cip_tamp.tamp.report import run_failure
 from cip_tamp.tamp.session import RunRequest, execute_goal
 
 
-def _one(request: RunRequest) -> dict[str, Any]:
+def run_scene(request: RunRequest) -> dict[str, Any]:
+    """One scene's row: success, the failure reason, how many unexpected contacts, wall time."""
     try:
         report = execute_goal(request)
     except CipTampError as err:
@@ -33,7 +34,7 @@ def _one(request: RunRequest) -> dict[str, Any]:
 def _locally(requests: list[RunRequest], bar: tqdm) -> list[dict[str, Any]]:
     rows = []
     for request in requests:
-        rows.append(_one(request))
+        rows.append(run_scene(request))
         bar.update()
     return rows
 
@@ -43,7 +44,7 @@ def _on_ray(requests: list[RunRequest], address: str | None, bar: tqdm) -> list[
     import ray
 
     start_ray(address, ignore_reinit_error=True)
-    remote = ray.remote(_one)
+    remote = ray.remote(run_scene)
     pending = [remote.remote(r) for r in requests]
     index = {ref: k for k, ref in enumerate(pending)}
     rows: list[dict[str, Any]] = [{} for _ in requests]
@@ -63,10 +64,15 @@ def evaluate_goal(request: RunRequest, scenes: int, ray_address: str | None = No
     # mininterval 0: a scene takes seconds, and each finished one is worth showing
     with tqdm(total=scenes, desc="scenes", unit="scene", mininterval=0, disable=not progress) as bar:
         rows = _on_ray(requests, ray_address, bar) if use_ray else _locally(requests, bar)
-    wins = sum(r["success"] for r in rows)
+    return {"domain": request.domain, "goal": request.goals_text, "first_seed": request.seed, **summary(rows)}
+
+
+def summary(rows: list[dict[str, Any]]) -> dict[str, Any]:
+    """The figures of :func:`run_scene` rows: success rate, failure reasons (most frequent first), runs with
+    unexpected contacts, median wall time, and the rows themselves."""
     return {
-        "domain": request.domain, "goal": request.goals_text, "first_seed": request.seed, "scenes": scenes,
-        "success_rate": wins / scenes,
+        "scenes": len(rows),
+        "success_rate": sum(r["success"] for r in rows) / len(rows),
         "failures": dict(Counter(r["reason"] for r in rows if not r["success"]).most_common()),
         "runs_with_unexpected_contacts": sum(r["contacts"] > 0 for r in rows),
         "median_wall_s": statistics.median(r["wall_s"] for r in rows),
