@@ -32,6 +32,7 @@ from cip_tamp.motion import (
 )
 from cip_tamp.pddl import Formula, Not, ground_formula
 from cip_tamp.scene.planning_domain import PlanningDomain
+from cip_tamp.tamp.contacts import unexpected_touches
 from cip_tamp.tamp.executor_config import ExecutorConfig
 from cip_tamp.tamp.grasp_choice import ranked_grasps
 from cip_tamp.tamp.grounding import GroundedState, ground, holds
@@ -41,8 +42,6 @@ from cip_tamp.tamp.report import Attempt, Failure, RunReport, StepReport, run_fa
 from cip_tamp.tamp.scene_view import SceneView
 from cip_tamp.tamp.skill_attempt import executable, grasp_and_run
 from cip_tamp.world import World
-
-FREE_SPACE_PHASES = ("transit",)  # motions that must not touch anything
 
 
 class Executor:
@@ -58,6 +57,7 @@ class Executor:
                                             self._joint_positions())
         self.motions = ArmMotions(self.planning_scene, self.profile)
         self._touches: list[str] = []
+        self._released: frozenset[str] = frozenset()  # the part the hand last let go of (contacts.py)
 
     # ---- state -----------------------------------------------------------------------------------
     def _joint_positions(self) -> dict[str, dict[str, float]]:
@@ -70,9 +70,7 @@ class Executor:
         return plan_task(self.domain, self.library, SceneView.from_world(self.world), goal)
 
     def _record(self, reports: list[ExecutionReport]) -> float:
-        for r in reports:
-            if r.phase in FREE_SPACE_PHASES:
-                self._touches += [f"{r.phase}: {link} touched {obj}/{olink}" for link, obj, olink in sorted(r.touches)]
+        self._touches += unexpected_touches(reports, self._released)
         return sum(r.duration_s for r in reports)
 
     # ---- one step --------------------------------------------------------------------------------
@@ -93,7 +91,8 @@ class Executor:
         grasp_and_run(self.loop, skill, part, self.config, attempt)
         # the fingers may rest against the part itself (a door's panel) when π stops: the retreat may
         # leave it (a finger within the planner's padding of the panel refused every retreat)
-        self._retreat(allowed | {f"{obj.name}/{pt.link}"}, seed)
+        self._released = allowed | {f"{obj.name}/{pt.link}"}
+        self._retreat(self._released, seed)
         attempt.execution_s = time.perf_counter() - t1
         return attempt
 
