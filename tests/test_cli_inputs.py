@@ -9,6 +9,8 @@ import sys
 import pytest
 from cli_fixtures import assert_refused, own_data_folder, run_cli
 
+from cip_tamp.scene import available_domains
+
 KITCHEN_GOAL = ("--domain", "kitchen", "--goal", "(open drawer1)")
 
 
@@ -18,8 +20,8 @@ def test_evaluate_of_an_unknown_domain_is_one_line_exit_2_as_a_process():
                           "--goal", "(open drawer1)", "--scenes", "3"], capture_output=True, text=True,
                          check=False, timeout=120)
     assert out.returncode == 2 and out.stdout == "" and "%|" not in out.stderr
-    assert out.stderr == ("cip-tamp evaluate: error: unknown domain 'nosuch'; known: door, drawer, kitchen, "
-                          "kitchen_open, lever, slide.\n")
+    known = ", ".join(available_domains())  # door, drawer, kitchen, kitchen_mirrored, ...
+    assert out.stderr == f"cip-tamp evaluate: error: unknown domain 'nosuch'; known: {known}.\n"
 
 
 @pytest.mark.parametrize("args, fragment", [
