@@ -88,14 +88,21 @@ def test_a_family_that_composes_today_runs_to_its_goal(name, tmp_path):
     assert [s["action"] for s in report["steps"]] == _steps(name)
 
 
-def test_a_second_cabinets_door_blocks_only_its_own_drawer():
+def test_a_second_cabinets_door_blocks_and_is_obstructed_by_only_its_own_drawer():
+    """Grounded per cabinet: ``blocks`` from each cabinet's own door and drawer, ``obstructs`` from the
+    shapes (every part open: each drawer sticks out into its own door's way only, not the neighbour's)."""
     from cip_tamp.tamp.grounding import ground
     from cip_tamp.tamp.scene_view import SceneView
 
     domain = load_domain("kitchen_side_by_side")
-    state = ground(load_planning_domain("kitchen_side_by_side"), SceneView(domain, domain.sample_scene(0)))
-    blocks = {f for f in state.facts if f[0] == "blocks"}
-    assert blocks == {("blocks", "door1", "drawer1"), ("blocks", "door2", "drawer2")}
+    scene, planning = domain.sample_scene(0), load_planning_domain("kitchen_side_by_side")
+    closed = ground(planning, SceneView(domain, scene))
+    every_open = {name: part.open for name, (_, part) in scene.parts.items()}
+    opened = ground(planning, SceneView(domain, scene, every_open))
+    own = {("blocks", "door1", "drawer1"), ("blocks", "door2", "drawer2")}
+    assert {f for f in closed.facts if f[0] in ("blocks", "obstructs")} == own
+    assert {f for f in opened.facts if f[0] in ("blocks", "obstructs")} == own | {
+        ("obstructs", "drawer1", "door1"), ("obstructs", "drawer2", "door2")}
 
 
 def test_bench_composition_refuses_bad_options_in_one_line_before_any_scene():
