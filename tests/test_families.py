@@ -24,10 +24,10 @@ NEW = [name for name in FAMILIES if name != "kitchen"]
 SEEDS = (0, 1, 2)
 
 
-# Families whose goal the shipped skills reach today (docs/scenes.md's table), with a scene they pass in
-# (kitchen_resized's run is the bench test's); kitchen_mirrored, kitchen_two_right, kitchen_stacked and
-# kitchen_three get a run test once the skills generalize.
-PASSING_TODAY = {"kitchen_wide": 0, "kitchen_side_by_side": 0}
+# Families whose goal the shipped skills reach today (docs/scenes.md's table), with a scene they pass in;
+# kitchen_resized's run is the JSON test's and kitchen_wide's the Ctrl-C test's (one process each).
+# kitchen_mirrored, kitchen_two_right, kitchen_stacked and kitchen_three get one once the skills generalize.
+PASSING_TODAY = {"kitchen_side_by_side": 0}
 
 
 def _cli(*args: str) -> subprocess.CompletedProcess:
@@ -133,7 +133,7 @@ def test_bench_composition_json_is_one_object_per_family_with_the_issues_figures
 @pytest.mark.slow
 def test_ctrl_c_prints_the_scenes_measured_so_far_and_exits_130():
     bench = subprocess.Popen([sys.executable, "-m", "cip_tamp.cli.main", "bench", "composition", "--json",
-                              "--scenes", "3", "--families", "kitchen"], stdout=subprocess.PIPE,
+                              "--scenes", "3", "--families", "kitchen_wide"], stdout=subprocess.PIPE,
                              stderr=subprocess.PIPE, text=True)
     first = bench.stderr.readline()
     while "scene 1/3" not in first:  # warnings of the imports may come first
@@ -143,8 +143,10 @@ def test_ctrl_c_prints_the_scenes_measured_so_far_and_exits_130():
     out, err = bench.communicate(timeout=120)
     assert bench.returncode == 130, err
     figures = json.loads(out)
-    assert figures["interrupted"] is True and figures["families"]["kitchen"]["scenes"] in (1, 2)
-    assert "interrupted" in err
+    wide = figures["families"]["kitchen_wide"]
+    assert figures["interrupted"] is True and wide["scenes"] in (1, 2) and "interrupted" in err
+    assert first.startswith("composition: kitchen_wide scene 1/3 (seed 0): ok")  # it composes today
+    assert wide["per_scene"][0] == {**wide["per_scene"][0], "seed": 0, "success": True}
 
 
 def _reached(model, X_WH) -> bool:
