@@ -78,11 +78,14 @@ def pregrasp_pose(X_WG: pin.SE3, profile: PlannerProfile) -> pin.SE3:
     return X_WG * pin.SE3(np.eye(3), -profile.approach.pre_grasp_distance * approach_axis(profile))
 
 
-def _inside(robot: RobotModel, margin: float) -> RobotModel:
+def _inside(robot: RobotModel, margin: float, q_start: np.ndarray) -> RobotModel:
     """The same model with its joint box shrunk by ``margin``: IK clips to it and samples restarts in
-    it, so every solution keeps the margin (a shallow copy: kinematics shared)."""
+    it, so every solution keeps the margin (a shallow copy: kinematics shared). The box still holds
+    ``q_start``: a skill may stop the arm inside the margin (the door's swing turns the wrist to it),
+    and a retreat from there must not fail at its first point -- it only moves no deeper."""
     inner = copy.copy(robot)
-    inner.lower, inner.upper = robot.lower + margin, robot.upper - margin
+    inner.lower = np.minimum(robot.lower + margin, q_start)
+    inner.upper = np.maximum(robot.upper - margin, q_start)
     return inner
 
 
@@ -91,18 +94,20 @@ def _blocked(evidence: PlanningEvidence, t0: float, detail: str, pairs: tuple = 
 
 
 def cartesian_line(scene: PlanningScene, q0: np.ndarray, X_WG0: pin.SE3, offset_G: np.ndarray,
-                    profile: PlannerProfile, allowed: frozenset[str], evidence: PlanningEvidence) -> np.ndarray:
-    """Joint waypoints moving the TCP from ``X_WG0`` by ``offset_G`` (gripper frame) in a straight line.
+                    profile: PlannerProfile, allowed: frozenset[str], evidence: PlanningEvidence,
+                    turn_G: float = 0.0) -> np.ndarray:
+    """Joint waypoints moving the TCP from ``X_WG0`` by ``offset_G`` (gripper frame) in a straight line,
+    turning it by ``turn_G`` rad about its x axis on the way (what the fingers held lies along x).
 
     Each IK point is seeded from the last; a jump or a collision (outside ``allowed`` scene links) on
     the densely interpolated joint motion raises :class:`ApproachBlocked`.
     """
     t0, cfg = time.perf_counter(), profile.approach
     n = max(1, int(np.ceil(np.linalg.norm(offset_G) / cfg.cartesian_step)))
-    ik, robot = IKConfig(restarts=1, solutions=1), _inside(scene.robot, profile.joint_limit_margin)
+    ik, robot = IKConfig(restarts=1, solutions=1), _inside(scene.robot, profile.joint_limit_margin, q0)
     waypoints, q = [q0], q0
     for k in range(1, n + 1):
-        X_WG = X_WG0 * pin.SE3(np.eye(3), offset_G * k / n)
+        X_WG = X_WG0 * pin.SE3(pin.utils.rpyToMatrix(turn_G * k / n, 0.0, 0.0), offset_G * k / n)
         try:
             q_next = solve_ik(robot, X_WG, q, config=ik)[0].q
         except NoIKSolution:

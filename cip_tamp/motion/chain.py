@@ -17,7 +17,7 @@ import numpy as np
 import pinocchio as pin
 
 from cip_tamp.motion.approach import HeadPlan, approach_axis, cartesian_line, plan_head, time_path
-from cip_tamp.motion.errors import MotionPlanningError, PlanningEvidence
+from cip_tamp.motion.errors import ApproachBlocked, MotionPlanningError, PlanningEvidence
 from cip_tamp.motion.ompl_planner import plan_joint_path
 from cip_tamp.motion.planning_scene import PlanningScene
 from cip_tamp.motion.profile import PlannerProfile
@@ -25,6 +25,9 @@ from cip_tamp.motion.timing import Trajectory, time_parameterize
 
 HOME_PLAN_SEEDS = 3  # planner seeds tried for a transit home: near an opened door free space is narrow
 STITCH_TOLERANCE = 0.05  # rad: the arm this close to a retreat's planned end moves on from that end
+# rad the retreat may turn the hand about the bar it let go of, tried in this order when the straight one
+# is blocked: the bar stays between the open fingers, as in the heads' grasps turned about it
+RETREAT_TURNS = (0.0, -0.25, 0.25, -0.5, 0.5)
 
 
 @dataclass(frozen=True)
@@ -39,13 +42,23 @@ class Retreat:
 def plan_retreat(scene: PlanningScene, q_grasp: np.ndarray, profile: PlannerProfile,
                  allowed_contact: frozenset[str] = frozenset(), seed: int = 0) -> Retreat:
     """The straight retreat from the (opened) grasp; ``allowed_contact`` names scene links the fingers
-    may still touch while leaving. Raises :class:`~cip_tamp.motion.errors.ApproachBlocked`."""
+    may still touch while leaving. Raises :class:`~cip_tamp.motion.errors.ApproachBlocked` (the
+    straight line's) if no turn of :data:`RETREAT_TURNS` works either.
+
+    Why turns: a skill often leaves the wrist near a joint limit (the door's swing turns it there),
+    where backing off with the hand's orientation fixed would drive that joint into the limit margin."""
     q_grasp = np.asarray(q_grasp, dtype=float)
     evidence = PlanningEvidence(q_grasp, None, "retreat", "not run", 0.0, seed)
     back = -profile.approach.retreat_distance * approach_axis(profile)
-    line = cartesian_line(scene, q_grasp, scene.robot.forward_kinematics(q_grasp), back, profile, allowed_contact,
-                          evidence)
-    return Retreat(time_path(scene, profile, line), line[-1], seed)
+    X_WG, failure = scene.robot.forward_kinematics(q_grasp), None
+    for turn in RETREAT_TURNS:
+        try:
+            line = cartesian_line(scene, q_grasp, X_WG, back, profile, allowed_contact, evidence, turn)
+        except ApproachBlocked as err:
+            failure = failure or err
+            continue
+        return Retreat(time_path(scene, profile, line), line[-1], seed)
+    raise failure
 
 
 def plan_home(scene: PlanningScene, q_start: np.ndarray, profile: PlannerProfile, seed: int = 0,

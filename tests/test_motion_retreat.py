@@ -1,0 +1,39 @@
+"""Retreats from where a skill leaves the arm (motion.approach's straight line), without the simulator.
+
+The configurations are releases the executor met: recorded from executed kitchen runs (the door skill
+turns the wrist towards its limit while the door swings) and from ``bench motion``'s multi-cabinet chains.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from cip_tamp.motion import ArmMotions, PlanningScene, load_profile
+from cip_tamp.robot import RobotModel, load_robot_spec
+from cip_tamp.scene import load_domain
+
+DOOR = frozenset({"cabinet1/door1", "cabinet1/door1_handle"})
+
+
+@pytest.fixture(scope="module")
+def opened() -> PlanningScene:
+    """Kitchen scene 0 with its door where the door skill left it in an executed run."""
+    return PlanningScene(RobotModel(load_robot_spec("panda")), load_domain("kitchen").sample_scene(0),
+                         joint_positions={"cabinet1": {"door1_hinge": 1.63}})
+
+
+@pytest.mark.parametrize("q_release", [[0.26, -0.88, -1.11, -2.15, -2.51, 3.55, 2.06],
+                                       [0.10, -0.93, -1.03, -2.23, -2.54, 3.48, 2.13]])
+def test_a_retreat_starts_from_a_release_inside_the_joint_limit_margin(opened, q_release):
+    """π stopped with joint 6 within the 0.32 rad margin of its limit (0.20 and 0.27 rad): the retreat
+    is planned, and moves that joint no nearer its limit than it started (σ would block that)."""
+    q = np.array(q_release)
+    profile = load_profile()
+    assert q[5] > opened.robot.upper[5] - profile.joint_limit_margin and not opened.colliding_pairs(q, DOOR)
+    motions = ArmMotions(opened, profile)
+    trajectory = motions.retreat(q, DOOR, seed=0)
+    assert np.all(trajectory.waypoints[:, 5] <= q[5] + 1e-9)
+    back = opened.robot.forward_kinematics(q).translation - opened.robot.forward_kinematics(
+        motions.last_retreat.q_end).translation
+    assert np.linalg.norm(back) == pytest.approx(profile.approach.retreat_distance, abs=1e-3)
