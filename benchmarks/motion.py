@@ -18,7 +18,7 @@ import time
 import numpy as np
 import pinocchio as pin
 
-from cip_tamp.cli.bench import import_failure
+from cip_tamp.cli.bench import import_failure, load
 from cip_tamp.learning.tasks import open_fraction
 from cip_tamp.motion import (
     ArmMotions,
@@ -29,6 +29,7 @@ from cip_tamp.motion import (
     plan_head,
 )
 from cip_tamp.motion.profile import CollisionConfig
+from cip_tamp.paths import data_dir
 from cip_tamp.robot import RobotModel, load_robot_spec
 from cip_tamp.scene import Scene, load_domain
 
@@ -79,9 +80,13 @@ def _checker_figures(coal: PlanningScene, robot: RobotModel, scene: Scene, quick
             "fcl_single_checks_per_s": float(fcl_single), "fcl_batched_checks_per_s": float(fcl_batched)}
 
 
-def _pybullet_planning(transits: list[tuple[np.ndarray, np.ndarray, int, float]], disabled_links) -> dict:
-    """pybullet-planning on the same transits. Its modules bind ``physicsClientId=CLIENT`` at import, so
-    ``set_client`` does not reach them: one World at a time, which PyBullet numbers 0."""
+Transit = tuple[str, int, dict, np.ndarray, np.ndarray]  # domain, scene seed, part positions, start, goal
+
+
+def _pybullet_planning(transits: list[Transit], disabled_links) -> dict:
+    """pybullet-planning on the same transits, in the same scenes with the parts where ours had them. Its
+    modules bind ``physicsClientId=CLIENT`` at import, so ``set_client`` does not reach them: one World at
+    a time, which PyBullet numbers 0."""
     try:
         import pybullet_planning as pp
     except ImportError as err:
@@ -90,15 +95,16 @@ def _pybullet_planning(transits: list[tuple[np.ndarray, np.ndarray, int, float]]
     from cip_tamp.world import World
 
     times, solved = [], 0
-    for seed in sorted({t[2] for t in transits}):
-        with World.from_domain("kitchen", seed=seed) as world:
+    for domain, seed in dict.fromkeys((t[0], t[1]) for t in transits):
+        with World.from_domain(domain, seed=seed) as world:
             if world.client != 0:
                 return {"pybullet_planning_median_ms": None,
                         "pybullet_planning_reason": "another PyBullet client is open; pybullet-planning only uses client 0"}
             links = world.robot.index.links
             disabled = {pair for a, b in disabled_links for pair in ((links[a], links[b]), (links[b], links[a]))}
-            for q_start, q_goal, _, door in (t for t in transits if t[2] == seed):
-                world.set_object_joint("door1", door)
+            for _, _, positions, q_start, q_goal in (t for t in transits if t[:2] == (domain, seed)):
+                for part, value in positions.items():
+                    world.set_object_joint(part, value)
                 world.set_arm_positions(q_start)
                 start = time.perf_counter()
                 path = pp.plan_joint_motion(world.robot.body, world.robot.arm, list(q_goal),
@@ -111,6 +117,49 @@ def _pybullet_planning(transits: list[tuple[np.ndarray, np.ndarray, int, float]]
     if solved < len(times):  # a refused or failed call returns early and makes the median look fast
         figures["pybullet_planning_reason"] = f"{len(times) - solved} queries refused or unsolved; median over all calls"
     return figures
+
+
+def _compared(figures: dict, transits: list[Transit], ours_s: list[float], disabled_links) -> dict:
+    """``figures`` with pybullet-planning's on ``transits`` and its ratio to our median transit time."""
+    figures["transit_median_ms"] = float(np.median(ours_s) * 1e3)
+    figures.update(_pybullet_planning(transits, disabled_links))
+    pb = figures["pybullet_planning_median_ms"]
+    figures["pybullet_planning_ratio"] = None if pb is None else float(pb / figures["transit_median_ms"])
+    return figures
+
+
+MULTI_CABINET_SEEDS = 6  # scenes per multi-cabinet family
+
+
+def _summary(queries: list) -> dict:
+    """Success, median and p95 of one group of multi-cabinet queries, failures by error."""
+    ok = np.array([q.time_s for q in queries if q.failure is None])
+    failures: dict[str, int] = {}
+    for q in queries:
+        if q.failure is not None:
+            failures[q.failure] = failures.get(q.failure, 0) + 1
+    timed = {"median_ms": float(np.median(ok) * 1e3), "p95_ms": float(np.percentile(ok, 95) * 1e3)} if len(ok) else {}
+    return {"queries": len(queries), "success_rate": float(len(ok) / max(len(queries), 1)), **timed,
+            "failures": failures}
+
+
+def _multi_cabinet(quick: bool, disabled_links) -> dict:
+    """The multi-cabinet head/tail queries (``benchmarks/_motion_chains.py``): per kind and family, the
+    straight lines among the transits, pybullet-planning on the same transits."""
+    chains = load("_motion_chains")
+    families = chains.MULTI_CABINET[:1] if quick else chains.MULTI_CABINET
+    missing = [f for f in families if not (data_dir("domains") / f).is_dir()]
+    if missing:  # the families are domains of their own (docs/scenes.md)
+        return {"queries": 0, "reason": f"scene families missing from domains/: {', '.join(missing)}"}
+    queries = chains.run_chains(families, range(1 if quick else MULTI_CABINET_SEEDS))
+    figures = _summary(queries)
+    figures["by_kind"] = {kind: _summary([q for q in queries if q.kind == kind]) for kind in ("head", "retreat", "home")}
+    figures["by_family"] = {f: _summary([q for q in queries if q.family == f]) for f in families}
+    figures["retreats_from_a_slipped_grasp"] = sum(q.followed is False for q in queries)
+    timed = [q for q in queries if q.transit is not None]
+    figures["transits_straight_line"] = f"{sum(q.transit[4] == 'direct' for q in timed)}/{len(timed)}"
+    transits = [(q.family, q.seed, q.transit[2], q.transit[0], q.transit[1]) for q in timed]
+    return _compared(figures, transits, [q.transit[3] for q in timed], disabled_links)
 
 
 def _tail(motions: ArmMotions, q_grasp: np.ndarray, handle: str, next_handle: str | None, seed: int) -> None:
@@ -151,7 +200,7 @@ def run(quick: bool = False) -> dict:
             continue
         if next_handle is None:  # the stitched query times only its tail
             times.append(time.perf_counter() - start)
-            transits.append((home, head.q_pregrasp, seed, door))
+            transits.append(("kitchen", seed, {"door1": door}, home, head.q_pregrasp))
             ours.append(head.path.planning_time_s)
             direct += head.path.status == "direct"
         start = time.perf_counter()
@@ -172,12 +221,11 @@ def run(quick: bool = False) -> dict:
         "failures": failures,
         **_checker_figures(scenes[0], robot, domain.sample_scene(0), quick),
         "checks_per_query": float(checks / max(len(ok), 1)),
-        "transit_median_ms": float(np.median(ours) * 1e3),
         "transits_straight_line": f"{direct}/{len(transits)}",
     }
-    figures.update(_pybullet_planning(transits[: 5 if quick else len(transits)], scenes[0].disabled.all))
-    pb = figures["pybullet_planning_median_ms"]
-    figures["pybullet_planning_ratio"] = None if pb is None else float(pb / figures["transit_median_ms"])
+    n = 5 if quick else len(transits)
+    _compared(figures, transits[:n], ours[:n], scenes[0].disabled.all)
+    figures["multi_cabinet"] = _multi_cabinet(quick, scenes[0].disabled.all)
     return figures
 
 

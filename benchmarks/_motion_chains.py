@@ -1,0 +1,193 @@
+"""Multi-cabinet head/tail queries for ``bench motion``: the motions a plan in a scene of several cabinets asks.
+
+Why planned like this: the kitchen's fixed queries start every head from home with one cabinet in the
+scene, and most of their transits are the straight line. A plan over several cabinets asks for other
+motions: heads past the door it opened a step ago, transits from one cabinet's release to the next
+one's pre-grasp. They are generated along the executor's path, not a separate one:
+
+- the task plan is the family's goal (``benchmarks/composition.py``) solved on the scene as sampled;
+- step k's head is :meth:`ArmMotions.head` from the last retreat's end (stitched; home for the first
+  step) over the skill's own grasps ranked as the executor ranks them (reachable from home, by success
+  rate), each with its ranking IK branch, the next grasp when one has no plan (up to ``max_candidates``);
+  the parts of earlier steps stand where their skills leave them (β's threshold plus the executor's
+  release margin): an open door of one cabinet is an obstacle for the next head;
+- π's motion is not planned; the grasp is followed along the part's joint by seeded IK to that stop,
+  which gives the release configuration the retreat (:meth:`ArmMotions.retreat`, fingers allowed on the
+  handle and the panel) starts from; after the last step the arm is sent home (:meth:`ArmMotions.home`).
+
+A query's time is its :class:`ArmMotions` calls (IK, approach line, transit, timing); the grasp ranking is
+the executor's grasp choice and is not counted. A head with no plan still lets the chain go on from its
+ranking configuration, so one failure does not hide the queries after it.
+"""
+
+# No ``from __future__ import annotations``: ``cip-tamp bench`` loads this file outside sys.modules, where
+# dataclasses cannot resolve string annotations.
+import time
+from dataclasses import dataclass, field
+from functools import partial
+
+import numpy as np
+
+from cip_tamp.cip.reachability import reachable_grasps
+from cip_tamp.motion import ArmMotions, MotionPlanningError, PlanningScene, load_profile
+from cip_tamp.paths import data_dir
+from cip_tamp.robot import IKConfig, NoIKSolution, RobotModel, load_robot_spec, solve_ik
+from cip_tamp.scene import Scene, load_domain
+from cip_tamp.scene.planning_domain import load_planning_domain
+from cip_tamp.tamp.executor_config import ExecutorConfig
+from cip_tamp.tamp.goals import parse_goal
+from cip_tamp.tamp.library import SkillLibrary
+from cip_tamp.tamp.planner import plan_task
+from cip_tamp.tamp.scene_view import SceneView
+from cip_tamp.tamp.skill_attempt import executable
+
+MULTI_CABINET = ("kitchen_side_by_side", "kitchen_two_right", "kitchen_stacked", "kitchen_three")
+FOLLOW_STEPS = 12  # IK points along the part's travel while π holds the grasp
+
+
+@dataclass
+class Query:
+    kind: str  # head, retreat or home
+    family: str
+    seed: int
+    part: str
+    time_s: float = float("nan")
+    failure: str | None = None
+    detail: str = ""  # the error's message: which check, which pairs
+    transit: tuple | None = None  # (q_start, q_goal, part positions, our transit planning s, status)
+    followed: bool | None = None  # a retreat: whether the arm followed the part to its stop holding the grasp
+
+
+@dataclass
+class Chain:
+    """One scene's plan, walked: the planning scene with parts moved as the steps go, and the queries."""
+
+    family: str
+    seed: int
+    scene: Scene
+    ps: PlanningScene
+    motions: ArmMotions
+    positions: dict[str, float] = field(default_factory=dict)  # part -> joint position
+    queries: list[Query] = field(default_factory=list)
+
+    def move(self, part: str, value: float) -> None:
+        obj, pt = self.scene.part(part)
+        self.positions[part] = value
+        self.ps.sync({obj.name: {pt.joint: value}})
+
+
+def every_drawer_open(view: SceneView) -> str:
+    """The families' goal (``benchmarks/composition.py``): every drawer of the scene open, 2 steps a cabinet."""
+    drawers = sorted(name for name, kind in view.object_types().items() if kind == "drawer")
+    return "(and " + " ".join(f"(open {d})" for d in drawers) + ")"
+
+
+def _stop(chain: Chain, part: str, skill) -> float:
+    """Where the skill leaves ``part``: β tightened by the executor's release margin (its follow-through)."""
+    _, pt = chain.scene.part(part)
+    band = skill.spec.success.joint.tightened(ExecutorConfig().release_margin)
+    fraction = band.at_least if band.at_least is not None else band.at_most
+    return pt.closed + fraction * (pt.open - pt.closed)
+
+
+def _head(chain: Chain, skill, part: str, q_now: np.ndarray, seed: int, max_candidates: int):
+    """The step's head over the skill's ranked grasps; returns (the grasp, its configuration) to follow,
+    or None when no grasp is reachable at all."""
+    obj, pt = chain.scene.part(part)
+    home = np.asarray(chain.ps.robot.spec.home, dtype=float)
+    reach = reachable_grasps(chain.ps, skill.initiation.grasps, chain.ps.link_pose(obj.name, pt.handle_link),
+                             q_start=home)
+    by_index = {r.index: r for r in reach.reachable}
+    ranked = [by_index[i] for i in skill.initiation.ranked_by_success(list(by_index))][:max_candidates]
+    query = Query("head", chain.family, chain.seed, part)
+    chain.queries.append(query)
+    if not ranked:
+        query.failure = "NoReachableGrasp"
+        return None
+    allowed, start, failure = frozenset({f"{obj.name}/{pt.handle_link}"}), time.perf_counter(), None
+    for k, grasp in enumerate(ranked):
+        try:
+            head = chain.motions.head(q_now, grasp.X_WG, allowed, seed + k, grasp.ik.q)
+        except MotionPlanningError as err:
+            failure = err
+            continue
+        query.time_s = time.perf_counter() - start
+        query.transit = (head.path.waypoints[0], head.q_pregrasp, dict(chain.positions), head.path.planning_time_s,
+                         head.path.status)
+        return skill.initiation.grasps[grasp.index], head.q_grasp
+    query.failure, query.detail = type(failure).__name__, str(failure)
+    return skill.initiation.grasps[ranked[0].index], ranked[0].ik.q
+
+
+def _follow(chain: Chain, part: str, grasp, q: np.ndarray, stop: float) -> tuple[np.ndarray, bool]:
+    """The arm holding ``grasp`` while the part moves to ``stop`` (seeded IK along the joint), as π
+    leaves it, and whether it followed all the way. Where the grasp leaves the arm's reach (a door's
+    swing turns the wrist to its limit) the arm stays at the last configuration that held it and the
+    part goes on to ``stop``: π's compliant grasp slips there, as the executed runs show."""
+    obj, pt = chain.scene.part(part)
+    ik = IKConfig(restarts=1, solutions=1)
+    for value in np.linspace(chain.positions[part], stop, FOLLOW_STEPS + 1)[1:]:
+        chain.move(part, float(value))
+        try:
+            q = solve_ik(chain.ps.robot, grasp.in_world(chain.ps.link_pose(obj.name, pt.handle_link)), q,
+                         config=ik)[0].q
+        except NoIKSolution:
+            chain.move(part, stop)
+            return q, False
+    return q, True
+
+
+def _timed(chain: Chain, query: Query, call) -> bool:
+    """Run one planning call as ``query``; a home transit keeps what it planned for the comparison."""
+    chain.queries.append(query)
+    start = time.perf_counter()
+    try:
+        result = call()
+    except MotionPlanningError as err:
+        query.failure, query.detail = type(err).__name__, str(err)
+        return False
+    query.time_s = time.perf_counter() - start
+    if query.kind == "home":  # the whole call: a transit home may try several planner seeds
+        status = "direct" if len(result.waypoints) == 2 else "planned"
+        query.transit = (result.waypoints[0], result.waypoints[-1], dict(chain.positions), query.time_s, status)
+    return True
+
+
+def walk(family: str, seed: int, library: SkillLibrary, robot: RobotModel) -> Chain:
+    """Plan every drawer open in scene ``seed`` of ``family`` and ask every motion its steps need, in order."""
+    profile, config = load_profile("default"), ExecutorConfig()
+    domain = load_domain(family)
+    scene = domain.sample_scene(seed)
+    ps = PlanningScene(robot, scene, profile.collision)
+    chain = Chain(family, seed, scene, ps, ArmMotions(ps, profile))
+    for part, (_, pt) in scene.parts.items():
+        chain.move(part, scene.initial_positions().get(part, pt.closed))
+    view = SceneView(domain, scene, chain.positions)
+    plan = plan_task(load_planning_domain(family), library, view, parse_goal(every_drawer_open(view)))
+    q_now = home = np.asarray(robot.spec.home, dtype=float)
+    for k, step in enumerate(plan.steps):
+        skill = executable(library.get(step.skill))
+        part = step.binding[skill.spec.success.object]
+        obj, pt = scene.part(part)
+        held = _head(chain, skill, part, q_now, seed + 100 * k, config.max_candidates)
+        stop = _stop(chain, part, skill)
+        retreat = Query("retreat", family, seed, part)
+        if held is None:
+            chain.move(part, stop)
+            retreat.failure = "NoGrasp"
+            chain.queries.append(retreat)
+            q_now = home
+            continue
+        release, retreat.followed = _follow(chain, part, *held, stop)
+        allowed = frozenset({f"{obj.name}/{pt.handle_link}", f"{obj.name}/{pt.link}"})
+        planned = _timed(chain, retreat, partial(chain.motions.retreat, release, allowed, seed + 100 * k))
+        q_now = chain.motions.last_retreat.q_end if planned else home
+    _timed(chain, Query("home", family, seed, "-"), partial(chain.motions.home, q_now, seed))
+    return chain
+
+
+def run_chains(families: tuple[str, ...] = MULTI_CABINET, seeds: range = range(8)) -> list[Query]:
+    """Every query of every scene's plan, families in order."""
+    robot = RobotModel(load_robot_spec("panda"))
+    library = SkillLibrary.load(data_dir("skills"))
+    return [q for family in families for seed in seeds for q in walk(family, seed, library, robot).queries]
