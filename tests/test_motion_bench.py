@@ -1,4 +1,5 @@
-"""The motion benchmark's quick run: every figure present, the queries solved (timings not asserted)."""
+"""The motion benchmark's quick run: every figure present, the queries solved (timings not asserted); its
+multi-cabinet part on one scene of two cabinets."""
 
 from __future__ import annotations
 
@@ -7,6 +8,7 @@ import pytest
 from cip_tamp.cli.bench import load
 
 
+@pytest.mark.slow  # about 25 s: 14 kitchen queries, one multi-cabinet scene, both compared with pybullet-planning
 @pytest.mark.filterwarnings("ignore::DeprecationWarning")  # pybullet-planning imports scipy.spatial.kdtree
 def test_motion_benchmark_quick_run():
     figures = load("motion").run(quick=True)
@@ -17,3 +19,17 @@ def test_motion_benchmark_quick_run():
     assert figures["collision_checks_per_s"] > figures["fcl_single_checks_per_s"]
     if figures["pybullet_planning_median_ms"] is None:
         assert figures["pybullet_planning_reason"]
+    multi = figures["multi_cabinet"]
+    # one scene, two cabinets: a head and a retreat per door and drawer, then the transit home
+    assert multi["queries"] == 9 and multi["by_family"]["kitchen_side_by_side"]["queries"] == 9, multi
+    assert [multi["by_kind"][k]["queries"] for k in ("head", "retreat", "home")] == [4, 4, 1]
+    assert multi["by_kind"]["head"]["success_rate"] == 1.0, multi
+    for key in ("success_rate", "median_ms", "p95_ms", "failures", "retreats_from_a_slipped_grasp",
+                "transit_median_ms", "pybullet_planning_median_ms", "pybullet_planning_ratio"):
+        assert key in multi
+    straight, transits = map(int, multi["transits_straight_line"].split("/"))
+    assert transits == 5 - sum(multi["by_kind"]["home"]["failures"].values()) and 0 <= straight <= transits
+    if multi["pybullet_planning_median_ms"] is None:
+        assert multi["pybullet_planning_reason"]
+    else:
+        assert multi["pybullet_planning_queries"] == transits

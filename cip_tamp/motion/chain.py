@@ -11,7 +11,7 @@ where the next head would throw it away. Every method returns trajectories or ra
 from __future__ import annotations
 
 from collections.abc import Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 import pinocchio as pin
@@ -42,8 +42,9 @@ class Retreat:
 def plan_retreat(scene: PlanningScene, q_grasp: np.ndarray, profile: PlannerProfile,
                  allowed_contact: frozenset[str] = frozenset(), seed: int = 0) -> Retreat:
     """The straight retreat from the (opened) grasp; ``allowed_contact`` names scene links the fingers
-    may still touch while leaving. Raises :class:`~cip_tamp.motion.errors.ApproachBlocked` (the
-    straight line's) if no turn of :data:`RETREAT_TURNS` works either.
+    may still touch while leaving, but not at its end: the next head or the transit home starts there.
+    Raises :class:`~cip_tamp.motion.errors.ApproachBlocked` (the straight line's) if no turn of
+    :data:`RETREAT_TURNS` works either.
 
     Why turns: a skill often leaves the wrist near a joint limit (the door's swing turns it there),
     where backing off with the hand's orientation fixed would drive that joint into the limit margin."""
@@ -57,7 +58,10 @@ def plan_retreat(scene: PlanningScene, q_grasp: np.ndarray, profile: PlannerProf
         except ApproachBlocked as err:
             failure = failure or err
             continue
-        return Retreat(time_path(scene, profile, line), line[-1], seed)
+        if scene.is_free(line[-1]):
+            return Retreat(time_path(scene, profile, line), line[-1], seed)
+        pairs = tuple(scene.checker.colliding_pairs(line[-1]))
+        failure = failure or ApproachBlocked(replace(evidence, colliding_pairs=pairs), "the retreat ends in contact")
     raise failure
 
 
