@@ -5,7 +5,8 @@ scene, and most of their transits are the straight line. A plan over several cab
 motions: heads past the door it opened a step ago, transits from one cabinet's release to the next
 one's pre-grasp. They are generated along the executor's path, not a separate one:
 
-- the task plan is the family's goal (``benchmarks/composition.py``) solved on the scene as sampled;
+- the task plan is the families' goal, every drawer open (``benchmarks/composition.py``), solved on the
+  scene as sampled;
 - step k's head is :meth:`ArmMotions.head` from the last retreat's end (stitched; home for the first
   step) over the skill's own grasps ranked as the executor ranks them (reachable from home, by success
   rate), each with its ranking IK branch, the next grasp when one has no plan (up to ``max_candidates``);
@@ -13,23 +14,28 @@ one's pre-grasp. They are generated along the executor's path, not a separate on
   release margin): an open door of one cabinet is an obstacle for the next head;
 - π's motion is not planned; the grasp is followed along the part's joint by seeded IK to that stop,
   which gives the release configuration the retreat (:meth:`ArmMotions.retreat`, fingers allowed on the
-  handle and the panel) starts from; after the last step the arm is sent home (:meth:`ArmMotions.home`).
+  handle and the panel) starts from (where the wrist cannot follow, the grasp slips: :func:`_follow`);
+  after the last step the arm is sent home (:meth:`ArmMotions.home`).
 
 A query's time is its :class:`ArmMotions` calls (IK, approach line, transit, timing); the grasp ranking is
 the executor's grasp choice and is not counted. A head with no plan still lets the chain go on from its
-ranking configuration, so one failure does not hide the queries after it.
+ranking configuration, and a failed retreat sends the next head from home (the executor backs off
+compliantly, then plans from there or from home), so one failure does not hide the queries after it.
 """
 
 # No ``from __future__ import annotations``: ``cip-tamp bench`` loads this file outside sys.modules, where
 # dataclasses cannot resolve string annotations.
 import time
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from functools import partial
 
 import numpy as np
 
+from cip_tamp.cip.grasps import ObjectGrasp
+from cip_tamp.cip.interface import CIP
 from cip_tamp.cip.reachability import reachable_grasps
-from cip_tamp.motion import ArmMotions, MotionPlanningError, PlanningScene, load_profile
+from cip_tamp.motion import ArmMotions, MotionPlanningError, PlanningScene, Trajectory, load_profile
 from cip_tamp.paths import data_dir
 from cip_tamp.robot import IKConfig, NoIKSolution, RobotModel, load_robot_spec, solve_ik
 from cip_tamp.scene import Scene, load_domain
@@ -47,6 +53,8 @@ FOLLOW_STEPS = 12  # IK points along the part's travel while π holds the grasp
 
 @dataclass
 class Query:
+    """One planning call of a chain and what came of it (filled in as it is asked)."""
+
     kind: str  # head, retreat or home
     family: str
     seed: int
@@ -82,7 +90,7 @@ def every_drawer_open(view: SceneView) -> str:
     return "(and " + " ".join(f"(open {d})" for d in drawers) + ")"
 
 
-def _stop(chain: Chain, part: str, skill) -> float:
+def _stop(chain: Chain, part: str, skill: CIP) -> float:
     """Where the skill leaves ``part``: β tightened by the executor's release margin (its follow-through)."""
     _, pt = chain.scene.part(part)
     band = skill.spec.success.joint.tightened(ExecutorConfig().release_margin)
@@ -90,7 +98,8 @@ def _stop(chain: Chain, part: str, skill) -> float:
     return pt.closed + fraction * (pt.open - pt.closed)
 
 
-def _head(chain: Chain, skill, part: str, q_now: np.ndarray, seed: int, max_candidates: int):
+def _head(chain: Chain, skill: CIP, part: str, q_now: np.ndarray, seed: int,
+          max_candidates: int) -> tuple[ObjectGrasp, np.ndarray] | None:
     """The step's head over the skill's ranked grasps; returns (the grasp, its configuration) to follow,
     or None when no grasp is reachable at all."""
     obj, pt = chain.scene.part(part)
@@ -119,7 +128,7 @@ def _head(chain: Chain, skill, part: str, q_now: np.ndarray, seed: int, max_cand
     return skill.initiation.grasps[ranked[0].index], ranked[0].ik.q
 
 
-def _follow(chain: Chain, part: str, grasp, q: np.ndarray, stop: float) -> tuple[np.ndarray, bool]:
+def _follow(chain: Chain, part: str, grasp: ObjectGrasp, q: np.ndarray, stop: float) -> tuple[np.ndarray, bool]:
     """The arm holding ``grasp`` while the part moves to ``stop`` (seeded IK along the joint), as π
     leaves it, and whether it followed all the way. Where the grasp leaves the arm's reach (a door's
     swing turns the wrist to its limit) the arm stays at the last configuration that held it and the
@@ -137,7 +146,7 @@ def _follow(chain: Chain, part: str, grasp, q: np.ndarray, stop: float) -> tuple
     return q, True
 
 
-def _timed(chain: Chain, query: Query, call) -> bool:
+def _timed(chain: Chain, query: Query, call: Callable[[], Trajectory]) -> bool:
     """Run one planning call as ``query``; a home transit keeps what it planned for the comparison."""
     chain.queries.append(query)
     start = time.perf_counter()
