@@ -10,7 +10,6 @@ import numpy as np
 import pytest
 
 from cip_tamp.motion import ApproachBlocked, ArmMotions, PlanningScene, load_profile
-from cip_tamp.paths import data_dir
 from cip_tamp.robot import RobotModel, load_robot_spec
 from cip_tamp.scene import load_domain
 
@@ -45,8 +44,6 @@ def test_a_retreat_ends_clear_of_the_part_it_let_go_of():
     at its stop): the fingers may brush the door leaving it, but a retreat that ends still touching it
     leaves the next head a start in collision -- the executor's stitched head and its transit home then
     both fail. The retreat ends free, or fails (and the executor backs off compliantly)."""
-    if not (data_dir("domains") / "kitchen_three").is_dir():
-        pytest.skip("the kitchen_three family (branch families) is not merged yet")
     scene = PlanningScene(RobotModel(load_robot_spec("panda")), load_domain("kitchen_three").sample_scene(1),
                           joint_positions={f"cabinet{i}": {f"door{i}_hinge": 1.576} for i in (1, 2, 3)})
     q = np.array([-1.639, 1.383, 2.144, -0.58, -0.326, 0.724, -0.419])
