@@ -29,8 +29,9 @@ GRASP_CLOSE_STEPS = 8
 TRIAL_CLOSE_STEPS = 10
 
 # the robot base's axes; the hand's own at its measured pose; the hand's turned half a turn about its
-# approach axis when its x axis points down the held bar (the grasp's mirrored wrist roll reads alike)
-ActionFrame = Literal["world", "tcp", "grip"]
+# approach axis when its x axis points down the held bar (the grasp's mirrored wrist roll reads alike);
+# the part's own, mirrored for a left-hinged door (cip_tamp.scene.part_frame)
+ActionFrame = Literal["world", "tcp", "grip", "part"]
 ACTION_FRAMES: tuple[str, ...] = get_args(ActionFrame)
 # what new policies are trained in (TrainArgs, SweepArgs, the env) unless told otherwise; files that
 # record no frame are read in ActionConfig's default frame, the world's (the reading before frames)

@@ -12,7 +12,7 @@ from typing import NamedTuple
 import numpy as np
 
 from cip_tamp.cip.interface import Policy
-from cip_tamp.cip.observation import policy_observation
+from cip_tamp.cip.observation import BASE_READING, ObservationReading, observed_part_frame, policy_observation
 from cip_tamp.control import (
     ActionConfig,
     ControlLoop,
@@ -37,12 +37,14 @@ class PolicyStep(NamedTuple):
 
 class PolicyPhase:
     """β and B of one execution of a policy on ``part``; call :meth:`step` once per control step with
-    an action read as ``reading`` says (the skill's; default the robot's)."""
+    an action read as ``reading`` says (the skill's; default the robot's), given what :meth:`observe`
+    returns, read as ``observation`` says (the skill's; default the base frame)."""
 
     def __init__(self, loop: ControlLoop, part: str, success: float | JointFraction,
-                 failure: FailureConfig | None = None, reading: ActionConfig | None = None) -> None:
+                 failure: FailureConfig | None = None, reading: ActionConfig | None = None,
+                 observation: ObservationReading = BASE_READING) -> None:
         """``success``: β as a joint test in fractions of travel, or a fraction to reach (open at least)."""
-        self.loop, self.part, self.reading = loop, part, reading
+        self.loop, self.part, self.reading, self.observation = loop, part, reading, observation
         self.object, self.part_spec = loop.world.scene.part(part)
         self.travel = abs(self.part_spec.open - self.part_spec.closed)
         test = success if isinstance(success, JointFraction) else JointFraction(at_least=success)
@@ -51,6 +53,8 @@ class PolicyPhase:
         self.termination = Termination(loop.world.robot.spec, beta, failure or FailureConfig())
         self._held = False  # after the last step: σ keeps a held handle held (SafetyConfig.hold_grasp)
         self.mirrored = False  # the grip frame's half turn, fixed for the execution at reset()
+        self.frame = None  # the part frame, if actions or observations are read in it (at reset())
+        self.part_axes = None  # its axes, if actions are
 
     def reset(self) -> None:
         """Call once the hand is where π starts (closed on the handle, or at home for e2e).
@@ -63,6 +67,13 @@ class PolicyPhase:
         world.activity.phase, world.activity.part = "policy", self.part
         self.mirrored = grip_mirrored(world.proprioception().X_WT.rotation,
                                       world.link_pose(self.object.name, self.part_spec.handle_link).rotation)
+        in_part = (self.reading or self.loop.config.action).frame == "part"
+        self.frame = observed_part_frame(world, self.part) if in_part or self.observation.frame == "part" else None
+        self.part_axes = self.frame.axes if in_part else None
+
+    def observe(self) -> np.ndarray:
+        """π's observation now, in the layout and frame it was trained with."""
+        return policy_observation(self.loop.world, self.part, self.observation, self.frame)
 
     def fraction(self) -> float:
         q, _ = self.loop.world.object_joint_state(self.part)
@@ -73,7 +84,8 @@ class PolicyPhase:
 
     def step(self, action: np.ndarray) -> PolicyStep:
         action = np.asarray(action, dtype=float)
-        self.loop.step(action, reading=self.reading, holding=self._held, mirrored=self.mirrored)
+        self.loop.step(action, reading=self.reading, holding=self._held, mirrored=self.mirrored,
+                       part_axes=self.part_axes)
         q, _ = self.loop.world.arm_state()
         held, fraction = self.held(), self.fraction()
         self._held = held
@@ -91,7 +103,7 @@ def run_policy(phase: PolicyPhase, policy: Policy) -> tuple[PolicyStep, int]:
         start(phase.loop.world, phase.part)
     steps = 0
     while True:
-        result = phase.step(policy(policy_observation(phase.loop.world, phase.part)))
+        result = phase.step(policy(phase.observe()))
         steps += 1
         if result.verdict.done:
             return result, steps
@@ -105,7 +117,7 @@ def follow_through(phase: PolicyPhase, policy: Policy, until: JointFraction, max
     for steps in range(max_steps):
         if until(phase.fraction()):
             return steps
-        result = phase.step(policy(policy_observation(phase.loop.world, phase.part)))
+        result = phase.step(policy(phase.observe()))
         if result.verdict.done and not result.verdict.success:
             return steps + 1
     return max_steps

@@ -18,6 +18,7 @@ import pinocchio as pin
 
 from cip_tamp.action_config import WORLD_READING, ActionConfig
 from cip_tamp.cip.interface import InitiationSet, Policy
+from cip_tamp.cip.observation import observed_part_frame
 from cip_tamp.cip.spec import SkillSpec
 from cip_tamp.control import encode_action, grip_mirrored
 from cip_tamp.scene.conditions import travel_fraction
@@ -43,6 +44,7 @@ class HandleFollower:
         X_WH, X_WT = self.handle_pose(), world.proprioception().X_WT
         self.X_HT = X_WH.inverse() * X_WT
         self.mirrored = grip_mirrored(X_WT.rotation, X_WH.rotation)  # as PolicyPhase.reset decides it
+        self.part_axes = observed_part_frame(world, part).axes if self.reading.frame == "part" else None
 
     def handle_pose(self, joint: float | None = None) -> pin.SE3:
         """X_WH of the handle with the part's joint at ``joint`` (default: where it is now)."""
@@ -66,7 +68,7 @@ class HandleFollower:
         q = self.world.object_joint_state(self.part)[0]
         target = self.handle_pose(q + self._lead(q)) * self.X_HT
         kp, kr = np.full(3, self.stiffness[0]), np.full(3, self.stiffness[1])
-        return encode_action(X_WT, target, kp, kr, 1.0, self.reading, self.mirrored)
+        return encode_action(X_WT, target, kp, kr, 1.0, self.reading, self.mirrored, self.part_axes)
 
 
 @dataclass(frozen=True)

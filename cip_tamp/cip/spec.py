@@ -11,7 +11,7 @@ from __future__ import annotations
 import re
 from collections.abc import Callable
 from dataclasses import dataclass, field
-from typing import Any
+from typing import Any, Literal, get_args
 
 from cip_tamp.action_config import WORLD_READING, ActionConfig
 from cip_tamp.pddl import Atom, Formula, PddlSyntaxError, free_variables, parse_atom, parse_formula
@@ -104,6 +104,24 @@ class Space:
         require(len(set(self.names)) == self.dim, "names", "names must be distinct")
 
 
+# the robot base's axes (every skill before frames); the part's own, mirrored for its handedness
+ObservationFrame = Literal["base", "part"]
+OBSERVATION_FRAMES: tuple[str, ...] = get_args(ObservationFrame)
+
+
+@dataclass(frozen=True)
+class ObservationSpace(Space):
+    """The observation vector and the frame it is read in (:mod:`cip_tamp.cip.observation`): the
+    executor builds it as π was trained to see it. Absent, the base frame (every skill before frames)."""
+
+    frame: ObservationFrame = "base"
+
+    def __post_init__(self) -> None:
+        super().__post_init__()
+        require(self.frame in OBSERVATION_FRAMES, "frame",
+                f"unknown observation frame {self.frame!r}; expected one of {', '.join(OBSERVATION_FRAMES)}")
+
+
 @dataclass(frozen=True)
 class ActionSpace(Space):
     """The action vector and how it is read (scales, stiffness floor, frame): the executor reads π's
@@ -157,7 +175,7 @@ class SkillSpec:
     object_type: str
     pddl: PddlAction
     success: SuccessTest
-    observation: Space
+    observation: ObservationSpace
     action: ActionSpace
     description: str = ""
     components: dict[str, dict[str, Any]] = field(default_factory=dict)

@@ -7,7 +7,9 @@ stiffness (3), diagonal rotation stiffness (3), gripper (1; > 0 closes) -- ``ACT
 base's axes), ``"tcp"`` (the hand's own axes at the measured pose, stiffness included: its diagonal
 then lies along the hand's axes, a full matrix in the world) or ``"grip"`` (the hand's axes,
 ``mirrored``: turned half a turn about the approach axis, when the execution's grasp has the hand's x
-axis pointing down the bar; :func:`grip_mirrored`).
+axis pointing down the bar; :func:`grip_mirrored`) or ``"part"`` (the axes of the part the skill acts on,
+:mod:`cip_tamp.scene.part_frame`, mirrored for a left-hinged door: ``part_axes`` A = R_WP M^h, so a
+displacement is A Δp and an axis-angle det(A) A ω in the world, and the stiffness diagonal lies along A).
 
 Why a TCP frame: holding a handle, the hand turns with it, so an action that pulls along the hand's
 approach axis and is stiff along it stays the right action through a whole door swing, and is the
@@ -19,6 +21,11 @@ bar can be held with either wrist roll and the two grasps put the hand in the sa
 hand's own axes the same world motion is then an action with Δx, Δy, ωx, ωy negated, and one policy
 trained from both rolls is pulled towards opposite actions. Mirroring the axes of one roll makes the
 two read alike.
+
+Why the part frame: a policy that reads its motion in the part's axes, mirrored for the hinge side, sees
+one left- and one right-hinged door as the same task; the hand's axes do not mirror (the arm reaches a
+left door with another wrist pose), so a TCP-frame policy trained on right doors pulls a left door the
+wrong way.
 
 Why deltas from the *measured* TCP pose (robosuite's convention, which the paper's reference code
 uses): with a zero action the arm holds still in free space and yields to contact instead of winding
@@ -83,14 +90,26 @@ def _in_hand_axes(a: np.ndarray, config: ActionConfig, mirrored: bool) -> np.nda
     return a * _MIRROR if config.frame == "grip" and mirrored else a
 
 
+def _part_axes(part_axes: np.ndarray | None) -> np.ndarray:
+    if part_axes is None:
+        raise ActionError("an action in the part frame needs the part's axes (PartFrame.axes)")
+    return part_axes
+
+
 def decode_action(action: np.ndarray, X_WT: pin.SE3, config: ActionConfig = WORLD_READING,
-                  mirrored: bool = False) -> OSCTarget:
+                  mirrored: bool = False, part_axes: np.ndarray | None = None) -> OSCTarget:
     """Map an action (clipped to [−1, 1]) at measured TCP pose ``X_WT`` to the target the OSC holds;
-    ``mirrored`` (see :func:`grip_mirrored`) only matters in the grip frame."""
+    ``mirrored`` (see :func:`grip_mirrored`) only matters in the grip frame, ``part_axes``
+    (:attr:`~cip_tamp.scene.part_frame.PartFrame.axes`) only in the part frame."""
     a = _in_hand_axes(_checked(action), config, mirrored)
     dp, dr = config.max_translation * a[0:3], config.max_rotation * a[3:6]
     lo = config.min_stiffness
     stiffness = lo + 0.5 * (a[6:12] + 1.0) * (config.max_stiffness - lo)
+    if config.frame == "part":  # world-axis increments, like "world", from the part's (mirrored) axes
+        A = _part_axes(part_axes)
+        dr_w = np.linalg.det(A) * np.dot(A, dr)
+        return OSCTarget(pin.SE3(np.dot(pin.exp3(dr_w), X_WT.rotation), X_WT.translation + np.dot(A, dp)),
+                         stiffness, float(a[GRIPPER]), np.array(A))
     if config.frame != "world":
         R = X_WT.rotation
         return OSCTarget(pin.SE3(np.dot(R, pin.exp3(dr)), X_WT.translation + np.dot(R, dp)), stiffness,
@@ -106,6 +125,7 @@ def encode_action(
     gripper: float,
     config: ActionConfig = WORLD_READING,
     mirrored: bool = False,
+    part_axes: np.ndarray | None = None,
 ) -> np.ndarray:
     """The inverse of :func:`decode_action` (for scripted experts); ``kp`` and ``kr`` are diagonal
     stiffnesses along the config's frame's axes (an isotropic one is the same in both), clipped to
@@ -115,7 +135,10 @@ def encode_action(
     would bend it), so the arm still heads straight at ``X_WD``.
     """
     dp_w, dr_w = X_WD.translation - X_WT.translation, pin.log3(X_WD.rotation @ X_WT.rotation.T)
-    if config.frame != "world":  # R_d = R exp(ω_T) = exp(R ω_T) R, so ω_T = Rᵀ ω_W; Δp likewise
+    if config.frame == "part":  # ω_W = det(A) A ω_P, so ω_P = det(A) Aᵀ ω_W; Δp_P = Aᵀ Δp_W
+        A = _part_axes(part_axes)
+        dp_w, dr_w = A.T @ dp_w, np.linalg.det(A) * (A.T @ dr_w)
+    elif config.frame != "world":  # R_d = R exp(ω_T) = exp(R ω_T) R, so ω_T = Rᵀ ω_W; Δp likewise
         dp_w, dr_w = X_WT.rotation.T @ dp_w, X_WT.rotation.T @ dr_w
     dp = _shorten(dp_w / config.max_translation)
     dr = _shorten(dr_w / config.max_rotation)

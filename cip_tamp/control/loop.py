@@ -92,17 +92,19 @@ class ControlLoop:
         return tau
 
     def step(self, action: np.ndarray, disturb: Callable[[], None] | None = None,
-             reading: ActionConfig | None = None, holding: bool = False, mirrored: bool = False) -> ControlStep:
+             reading: ActionConfig | None = None, holding: bool = False, mirrored: bool = False,
+             part_axes: np.ndarray | None = None) -> ControlStep:
         """One policy step: hold the action's target for ``physics_hz / control_hz`` physics steps.
 
         ``disturb`` runs before every physics step (external forces last one step in PyBullet);
         ``reading`` is how the action is read (a learned skill's own; default the robot's ``action``);
         ``holding``: the hand holds the part it acts on, so σ keeps it closed; ``mirrored``: the
-        grip frame's half turn applies (:func:`~cip_tamp.control.action.grip_mirrored`).
+        grip frame's half turn applies (:func:`~cip_tamp.control.action.grip_mirrored`); ``part_axes``: the
+        part frame's axes (read in that frame only).
         """
         q, dq = self.world.arm_state()
         dyn = self.dynamics.at(q, dq)  # also the first substep's: nothing moves before it
-        target = decode_action(action, dyn.X_WT, reading or self.config.action, mirrored)
+        target = decode_action(action, dyn.X_WT, reading or self.config.action, mirrored, part_axes)
         target = self.safety.keep_grasp(self.safety.cap_target(target), holding)
         self.gripper.command(target.gripper)
         self._osc.hold(target)

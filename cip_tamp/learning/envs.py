@@ -1,6 +1,7 @@
 """The Gymnasium environment family: one CIP contact task × one ablation, on the PyBullet world.
 
-Observation (``OBSERVATION_NAMES``, 35 floats): arm joints q (7, rad) and q̇/10 (7), TCP position (3, m,
+Observation (``OBSERVATION_NAMES``, 35 floats, or the entries and frame ``observation`` names, see
+:mod:`cip_tamp.cip.observation`): arm joints q (7, rad) and q̇/10 (7), TCP position (3, m,
 robot base frame) and orientation (6: the first two columns of R), gripper width (1, m), finger-pad
 taxels (2 × 3, N/40), the part's fraction of travel (1; 0 closed, 1 open) and its joint velocity (1),
 and the handle's position relative to the TCP (3, m). Action: the 13-D impedance action of
@@ -34,7 +35,7 @@ import numpy as np
 
 from cip_tamp.action_config import ACTION_DIM, GRASP_CLOSE_STEPS, TRAINING_FRAME, ActionFrame, close_action
 from cip_tamp.cip.initiation import GraspInitiationSet
-from cip_tamp.cip.observation import OBSERVATION_NAMES, policy_observation
+from cip_tamp.cip.observation import BASE_READING, ObservationReading
 from cip_tamp.cip.runner import PolicyPhase
 from cip_tamp.control import (
     ControlLoop,
@@ -81,7 +82,7 @@ class CipEnv(gym.Env):
     def __init__(self, task_name: str | Task, ablation_name: str, start_mode: StartMode = "teleport",
                  reward_config: RewardConfig | None = None, learn_initiation: bool = True,
                  robot: str = "panda", ucb_c: float = 1.0, action_frame: ActionFrame = TRAINING_FRAME,
-                 render_mode: str | None = None) -> None:
+                 render_mode: str | None = None, observation: ObservationReading = BASE_READING) -> None:
         if render_mode is not None and render_mode not in self.metadata["render_modes"]:
             raise ValueError(f"render_mode {render_mode!r} is not supported; use 'rgb_array' or None")
         self.render_mode = render_mode
@@ -92,6 +93,7 @@ class CipEnv(gym.Env):
         cfg = load_control_config(robot)
         cfg = dataclasses.replace(cfg, safety=dataclasses.replace(cfg.safety, enabled=self.ablation.safety))
         self.reading = dataclasses.replace(cfg.action, frame=action_frame)  # how π's actions are read
+        self.observation = observation  # and what it observes, in which frame
         self.loop = ControlLoop(self.world, cfg)
         self.profile = load_profile("default")
         self.initiation = GraspInitiationSet(object_grasps(self._handle_link(), self.task.grasp_pitches), ucb_c)
@@ -102,7 +104,7 @@ class CipEnv(gym.Env):
         self.failure = FailureConfig(timeout_steps=self.horizon,
                                      contact_lost_steps=never if home else FailureConfig.contact_lost_steps,
                                      stuck_steps=never if home else FailureConfig.stuck_steps)
-        self.observation_space = gym.spaces.Box(-np.inf, np.inf, (len(OBSERVATION_NAMES),), np.float32)
+        self.observation_space = gym.spaces.Box(-np.inf, np.inf, (observation.dim,), np.float32)
         self.action_space = gym.spaces.Box(-1.0, 1.0, (ACTION_DIM,), np.float32)
         self.grasp: StartGrasp | None = None
         self._bind_scene()
@@ -111,7 +113,7 @@ class CipEnv(gym.Env):
     def _bind_scene(self) -> None:
         self.scene_object, self.part = self.world.scene.part(self.task.part)
         self.phase = PolicyPhase(self.loop, self.part.name, self.task.success_test, self.failure,
-                                 self.reading)
+                                 self.reading, self.observation)
 
     def _handle_link(self) -> Link:
         obj, part = self.world.scene.part(self.task.part)
@@ -219,7 +221,7 @@ class CipEnv(gym.Env):
         return potential(self.reward_config, float(np.linalg.norm(self.handle_position() - X_WT.translation)), held)
 
     def _observe(self) -> np.ndarray:
-        return policy_observation(self.world, self.part.name)
+        return self.phase.observe()
 
 
 def register_envs() -> list[str]:

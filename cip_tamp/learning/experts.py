@@ -74,8 +74,10 @@ class ArticulationExpert:
             if np.linalg.norm(target.translation - X_WT.translation) < (REACHED if len(self.waypoints) <= 2
                                                                          else PASSED):
                 self.waypoints.pop(0)
-            return encode_action(X_WT, target, kp, kr, -1.0, self.env.reading, self.env.phase.mirrored)
+            return encode_action(X_WT, target, kp, kr, -1.0, self.env.reading, self.env.phase.mirrored,
+                             self.env.phase.part_axes)
         self.closing += 1
         if self.closing >= GRASP_CLOSE_STEPS:
             self._hold()
-        return encode_action(X_WT, X_WT, kp, kr, 1.0, self.env.reading, self.env.phase.mirrored)
+        return encode_action(X_WT, X_WT, kp, kr, 1.0, self.env.reading, self.env.phase.mirrored,
+                             self.env.phase.part_axes)

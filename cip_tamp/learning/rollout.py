@@ -40,7 +40,7 @@ def run_episode(env: CipEnv, act, seed: int, options: dict | None = None, on_ste
 def evaluate_policy(agent: TD3, args: TrainArgs, initiation: dict) -> list[dict]:
     """``eval_episodes`` deterministic episodes on fixed scenes; the initiation set is read, not updated."""
     env = CipEnv(args.definition(), args.ablation, start_mode=args.eval_start, learn_initiation=False,
-                 reward_config=args.reward, action_frame=args.action_frame)
+                 reward_config=args.reward, action_frame=args.action_frame, observation=args.observation)
     env.initiation = GraspInitiationSet.from_dict(initiation)
     try:
         return [run_episode(env, lambda obs: agent.act(obs, deployed=True), EVAL_SEED + i)

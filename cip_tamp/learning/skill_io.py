@@ -13,21 +13,21 @@ from pathlib import Path
 from cip_tamp.action_config import ACTION_NAMES, ActionConfig
 from cip_tamp.cip import SkillSpec, save_skill, spec_from_dict
 from cip_tamp.cip.mlp_policy import Actor
-from cip_tamp.cip.observation import OBSERVATION_NAMES
+from cip_tamp.cip.observation import BASE_READING, ObservationReading
 from cip_tamp.learning.tasks import Task
 from cip_tamp.schema import to_dict
 from cip_tamp.world import WorldConfig
 
 
 def skill_spec(task: Task, ablation: str, hidden: tuple[int, ...], training: dict,
-               reading: ActionConfig) -> SkillSpec:
+               reading: ActionConfig, observation: ObservationReading = BASE_READING) -> SkillSpec:
     return spec_from_dict({
         "name": task.name, "version": 1, "object_type": task.object_type,
         "description": f"{task.name} learned with TD3 ({ablation}) on the '{task.domain}' domain",
         "pddl": {"parameters": dict(task.parameters), "precondition": list(task.precondition),
                  "add": list(task.add), "delete": list(task.delete)},
         "success": {"object": task.object, "joint": to_dict(task.success_test)},
-        "observation": {"dim": len(OBSERVATION_NAMES), "names": list(OBSERVATION_NAMES)},
+        "observation": {"dim": observation.dim, "names": list(observation.names), "frame": observation.frame},
         "action": {"dim": len(ACTION_NAMES), "names": list(ACTION_NAMES), "config": to_dict(reading)},
         "components": {
             "policy": {"kind": "mlp", "hidden": list(hidden), "activation": "relu", "output": "tanh"},
@@ -40,9 +40,11 @@ def skill_spec(task: Task, ablation: str, hidden: tuple[int, ...], training: dic
 
 
 def save_trained_skill(folder: Path, task: Task, ablation: str, actor: Actor, hidden: tuple[int, ...],
-                       initiation: dict, training: dict, reading: ActionConfig) -> SkillSpec:
+                       initiation: dict, training: dict, reading: ActionConfig,
+                       observation: ObservationReading = BASE_READING) -> SkillSpec:
     """Write the skill atomically (replacing an older one in ``folder``); ``initiation`` is
-    :meth:`GraspInitiationSet.to_dict`, what the executor rebuilds the skill's I from, and
-    ``reading`` how the actor's actions are read."""
-    return save_skill(folder, skill_spec(task, ablation, hidden, training, reading), actor.state_dict(),
+    :meth:`GraspInitiationSet.to_dict`, what the executor rebuilds the skill's I from,
+    ``reading`` how the actor's actions are read and ``observation`` what it observes."""
+    return save_skill(folder, skill_spec(task, ablation, hidden, training, reading, observation),
+                      actor.state_dict(),
                       initiation, overwrite=True)

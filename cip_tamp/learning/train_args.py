@@ -10,6 +10,8 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 from cip_tamp.action_config import TRAINING_FRAME, ActionFrame
+from cip_tamp.cip.observation import ObservationReading, observation_names
+from cip_tamp.cip.spec import ObservationFrame
 from cip_tamp.learning.head import StartMode
 from cip_tamp.learning.rewards import RewardConfig
 from cip_tamp.learning.tasks import Task, ablation, resolve_task
@@ -44,6 +46,8 @@ class TrainArgs:
     exploration_noise: float = 0.1
     ucb_c: float = 1.0  # exploration weight c of the UCB over start grasps (cip, cip_bc)
     action_frame: ActionFrame = TRAINING_FRAME  # axes the 13-D action is read in: the hand's (tcp), the hand's alike for both wrist rolls (grip), the robot base's (world)
+    observation_frame: ObservationFrame = "base"  # frame π observes the TCP and handle in: the robot base's (base), the part's mirrored for its hinge side (part)
+    observation_joints: bool = True  # π also observes the arm's joint angles and velocities (they have no mirror image)
     batch_size: int = 256
     demo_batch_size: int = 64
     buffer_size: int = 200_000
@@ -65,6 +69,11 @@ class TrainArgs:
     def definition(self) -> Task:
         """The skill to train: ``--task``, or ``--skill`` of ``--domain`` (checked: a bad one trains nothing)."""
         return resolve_task(self.task, self.domain, self.skill, self.definitions)
+
+    @property
+    def observation(self) -> ObservationReading:
+        """What π observes, as the skill file will record it."""
+        return ObservationReading(self.observation_frame, observation_names(self.observation_joints))
 
     @property
     def reward(self) -> RewardConfig:

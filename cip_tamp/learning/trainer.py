@@ -26,7 +26,6 @@ from tqdm import tqdm
 from cip_tamp.action_config import ACTION_DIM
 from cip_tamp.atomic import write_bytes
 from cip_tamp.cip.initiation import GraspInitiationSet
-from cip_tamp.cip.observation import OBSERVATION_NAMES
 from cip_tamp.learning.checkpoint import CHECKPOINT, CheckpointError, load_checkpoint, save_checkpoint
 from cip_tamp.learning.envs import CipEnv
 from cip_tamp.learning.experts import ArticulationExpert
@@ -84,7 +83,7 @@ class Trainer:
         self.task, self.ablation = args.definition(), ablation(args.ablation)
         torch.set_num_threads(args.threads)
         torch.manual_seed(args.seed)
-        obs_dim, act_dim = len(OBSERVATION_NAMES), ACTION_DIM
+        obs_dim, act_dim = args.observation.dim, ACTION_DIM
         self.agent = TD3(obs_dim, act_dim, args.td3)
         self.buffer = ReplayBuffer(obs_dim, act_dim, args.buffer_size)
         self.demos_wanted = (self.task.demos if self.ablation.demos else 0) if args.demos < 0 else args.demos
@@ -140,7 +139,7 @@ class Trainer:
             self.env.close()
         self.env = CipEnv(self.task, self.args.ablation, start_mode=self.args.train_start,
                           reward_config=self.args.reward, ucb_c=self.args.ucb_c,
-                          action_frame=self.args.action_frame)
+                          action_frame=self.args.action_frame, observation=self.args.observation)
         if self.state.initiation:
             self.env.initiation = GraspInitiationSet.from_dict(self.state.initiation)
         return self.env
@@ -287,7 +286,8 @@ class Trainer:
                     "deployed_actor": self.args.td3.deployed_actor,
                     "eval_success_rate": last.get("success_rate"), "wall_time_s": last.get("wall_time")}
         save_trained_skill(folder, self.task, self.args.ablation, self.agent.deployed, self.args.td3.hidden,
-                           self.state.initiation, training, self.env.reading)
+                           self.state.initiation, training, self.env.reading,
+                           self.env.observation)
         return folder
 
 

@@ -8,6 +8,7 @@ from __future__ import annotations
 
 from cip_tamp.action_config import close_action
 from cip_tamp.cip.interface import CIP
+from cip_tamp.cip.observation import reading_of
 from cip_tamp.cip.runnable import runnable
 from cip_tamp.cip.runner import PolicyPhase, follow_through, run_policy
 from cip_tamp.control import ControlLoop, FailureConfig
@@ -36,8 +37,8 @@ def grasp_and_run(loop: ControlLoop, skill: CIP, part: str, config: ExecutorConf
     for _ in range(config.close_steps):
         loop.step(close_action())
     beta = skill.spec.success.joint
-    phase = PolicyPhase(loop, part, beta,
-                        FailureConfig(timeout_steps=config.policy_timeout_steps), skill.spec.action.config)
+    phase = PolicyPhase(loop, part, beta, FailureConfig(timeout_steps=config.policy_timeout_steps),
+                        skill.spec.action.config, reading_of(skill.spec.observation))
     if not phase.held():
         attempt.reason, attempt.detail = Failure.GRASP_FAILED, "the fingers did not close on the handle"
     else:
