@@ -10,14 +10,14 @@ and the door and drawer subtrees are declared to collide: the closed door blocks
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
-from typing import Literal
+from dataclasses import dataclass, field
 
 from cip_tamp.scene.articulation import Articulation, Box, Catch, Joint, Link, Part, Shape, pose
 from cip_tamp.scene.handles import GripAxis, HandleSpec, grip_rotation, handle_link
-from cip_tamp.scene.params import Value, check_positive, check_value, hi, lo, value
+from cip_tamp.scene.params import CHOICE, Value, check_positive, check_value, hi, lo, value
 from cip_tamp.schema import require
 
+HINGES = ("left", "right")  # seen from the front
 WOOD = (0.62, 0.45, 0.3, 1.0)
 PANEL = (0.8, 0.8, 0.75, 1.0)
 
@@ -35,7 +35,9 @@ class CatchSpec:
 @dataclass(frozen=True)
 class DoorSpec:
     name: str
-    hinge: Literal["left", "right"]  # seen from the front (the robot): left = +y of the object frame
+    # seen from the front (the robot): left = +y of the object frame; a list (e.g. [left, right]) is a
+    # choice drawn per seed, so one training domain holds both sides (a left door mirrors a right one)
+    hinge: str | tuple[str, ...] = field(metadata=CHOICE)  # checked here: one clear line for a wrong side
     handle: HandleSpec
     width: Value = 0.33
     height: Value = 0.33
@@ -49,6 +51,10 @@ class DoorSpec:
     catch: CatchSpec | None = None
 
     def __post_init__(self) -> None:
+        sides = self.hinge if isinstance(self.hinge, tuple) else (self.hinge,)
+        require(len(sides) >= 1 and len(set(sides)) == len(sides) and set(sides) <= set(HINGES), "hinge",
+                f"expected left, right or a list of distinct sides to draw one from per seed (e.g. [left, right]), "
+                f"got {self.hinge if isinstance(self.hinge, str) else list(self.hinge)}")
         check_positive(self, "width", "height", "thickness", "mass", "handle_height", "handle_inset")
         a, b = self.range_deg
         require(a < b, "range_deg", f"joint range is inverted or empty ([{a}, {b}]); expected [closed, open]")
@@ -127,6 +133,7 @@ def _carcass(name: str, w: float, h: float, d: float, t: float, mass: float) -> 
 
 
 def _door(spec: DoorSpec, parent: str, outer_width: float) -> tuple[list[Link], list[Joint], Part]:
+    require(isinstance(spec.hinge, str), "hinge", "unresolved hinge choice; call resolve() first")
     s = 1.0 if spec.hinge == "left" else -1.0  # +y side hinge
     w, h, t = value(spec.width), value(spec.height), value(spec.thickness)
     panel = Link(spec.name, (Shape(Box((t, w, h)), pose((t / 2, -s * w / 2, h / 2)), PANEL),), value(spec.mass))

@@ -14,6 +14,8 @@ import numpy as np
 from cip_tamp.schema import require
 
 Value = float | tuple[float, float]
+# a field declared ``field(metadata=CHOICE)`` may hold a tuple of options, one drawn per seed
+CHOICE = {"choice": True}
 T = TypeVar("T")
 
 
@@ -40,13 +42,16 @@ def check_positive(spec: Any, *names: str) -> None:
 
 
 def resolve(spec: T, rng: np.random.Generator) -> T:
-    """A copy of ``spec`` with every :data:`Value` range drawn uniformly, in field order (deterministic)."""
+    """A copy of ``spec`` with every :data:`Value` range drawn uniformly and every :data:`CHOICE` tuple's
+    option drawn with equal odds, in field order (deterministic; a plain value draws nothing)."""
     hints = get_type_hints(type(spec))
     changes = {}
     for f in dataclasses.fields(spec):
         v = getattr(spec, f.name)
         if hints[f.name] == Value and isinstance(v, tuple):
             changes[f.name] = float(rng.uniform(v[0], v[1]))
+        elif f.metadata.get("choice") and isinstance(v, tuple):
+            changes[f.name] = v[int(rng.integers(len(v)))]
         elif dataclasses.is_dataclass(v):
             changes[f.name] = resolve(v, rng)
     return dataclasses.replace(spec, **changes)
