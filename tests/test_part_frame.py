@@ -4,6 +4,8 @@ observation of a left-hinged door as the mirror image of a right-hinged one's (d
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import numpy as np
 import pinocchio as pin
 import pytest
@@ -147,3 +149,20 @@ def test_an_observation_without_joints_keeps_the_other_entries_in_order():
         ObservationReading("part", tuple(reversed(names)))
     with pytest.raises(CipTampError, match="observation frame"):
         ObservationReading("hand")  # type: ignore[arg-type]
+
+
+def test_a_saved_skill_records_its_frames_and_an_older_file_keeps_the_base_reading(tmp_path):
+    from cip_tamp.cip import load_skill, read_spec
+    from cip_tamp.cip.mlp_policy import Actor
+    from cip_tamp.cip.observation import reading_of
+    from cip_tamp.learning.skill_io import save_trained_skill
+    from cip_tamp.learning.tasks import task
+
+    reading = ObservationReading("part", observation_names(joints=False))
+    actor = Actor(reading.dim, 13, (8,))
+    save_trained_skill(tmp_path / "door", task("open_door"), "cip_bc", actor, (8,), {}, {}, PART, reading)
+    spec = load_skill(tmp_path / "door").spec
+    assert (spec.observation.frame, spec.observation.dim, spec.action.config.frame) == ("part", 21, "part")
+    assert reading_of(spec.observation) == reading
+    shipped = read_spec(Path(__file__).resolve().parents[1] / "skills" / "open_door")
+    assert shipped.observation.frame == "base" and reading_of(shipped.observation) is BASE_READING
