@@ -166,3 +166,16 @@ def test_a_saved_skill_records_its_frames_and_an_older_file_keeps_the_base_readi
     assert reading_of(spec.observation) == reading
     shipped = read_spec(Path(__file__).resolve().parents[1] / "skills" / "open_door")
     assert shipped.observation.frame == "base" and reading_of(shipped.observation) is BASE_READING
+
+
+def test_a_run_from_before_observation_frames_resumes_and_a_part_frame_run_does_not_pass_for_it():
+    """Its ``run.json`` has no --observation-frame/--observation-joints: π saw all 35 entries in the base frame."""
+    from cip_tamp.learning.run_record import option_differences
+    from cip_tamp.learning.train_args import TrainArgs
+    from cip_tamp.schema import to_dict
+
+    new = ("observation_frame", "observation_joints")
+    old = {k: v for k, v in to_dict(TrainArgs()).items() if k not in new}
+    assert option_differences(old, to_dict(TrainArgs())) == []
+    assert option_differences(old, to_dict(TrainArgs(observation_frame="part", observation_joints=False))) == [
+        "--observation-frame base (given part)", "--observation-joints True (given False)"]

@@ -35,6 +35,7 @@ BEFORE_OPTION = {
     "td3_critic_layer_norm": False,
     "td3_deployed_actor": "online",  # the last online actor was evaluated and saved
     "domain": "", "skill": "", "definitions": "",  # the skill was named by --task alone
+    "observation_frame": "base", "observation_joints": True,  # π saw all 35 entries in the robot base's frame
 }
 NOT_RECORDED = "not recorded"  # an option missing from run.json without a known earlier value
 
