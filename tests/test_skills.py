@@ -151,6 +151,7 @@ def test_not_safetensors_is_refused(tmp_path):
     (lambda d: d.update(version="one"), "version"),
     (lambda d: d["observation"].update(dim=5), "observation.names"),
     (lambda d: d["action"].update(config={"frame": "hand"}), "action.config.frame"),
+    (lambda d: d["observation"].update(frame="hand"), "observation.frame"),
     (lambda d: d["pddl"].update(add=["(open ?x)"]), "pddl.add[0]"),
     (lambda d: d["pddl"].update(precondition=["(not (open ?o)"]), "pddl.precondition[0]"),
     (lambda d: d.update(object_type="drawer"), "object_type"),

@@ -23,9 +23,9 @@ trained from both rolls is pulled towards opposite actions. Mirroring the axes o
 two read alike.
 
 Why the part frame: a policy that reads its motion in the part's axes, mirrored for the hinge side, sees
-one left- and one right-hinged door as the same task; the hand's axes do not mirror (the arm reaches a
-left door with another wrist pose), so a TCP-frame policy trained on right doors pulls a left door the
-wrong way.
+a left- and a right-hinged door as one task; in the hand's or the base's axes they are two (the shipped
+door skill, trained on right hinges, opens 0 of 20 left ones), and training over both sides learned
+them more slowly (docs/learning.md, "The part frame").
 
 Why deltas from the *measured* TCP pose (robosuite's convention, which the paper's reference code
 uses): with a zero action the arm holds still in free space and yields to contact instead of winding
