@@ -7,6 +7,9 @@ import subprocess
 import sys
 from pathlib import Path
 
+import pytest
+
+from cip_tamp.errors import ConfigError
 from cip_tamp.scene.domain import load_domain
 
 KITCHEN = Path(__file__).resolve().parents[1] / "domains" / "kitchen"
@@ -31,13 +34,23 @@ def test_a_right_hinge_drawn_from_a_choice_builds_the_kitchens_door():
     assert train.articulation == kitchen.articulation and train.X_WO == kitchen.X_WO
 
 
+def _scene_with_hinge(folder: Path, hinge: str) -> Path:
+    (folder / "scene.yaml").write_text((KITCHEN / "scene.yaml").read_text().replace("hinge: right", f"hinge: {hinge}"))
+    for name in ("domain.pddl", "predicates.yaml"):
+        (folder / name).write_text((KITCHEN / name).read_text())
+    return folder / "scene.yaml"
+
+
+@pytest.mark.parametrize("bad", ["[left, left]", "[]", "middle"])
+def test_a_wrong_hinge_side_names_the_field(tmp_path, bad):
+    with pytest.raises(ConfigError, match=r"door.hinge.*\[left, right\]") as err:
+        load_domain(_scene_with_hinge(tmp_path, bad))
+    assert "\n" not in str(err.value)
+
+
 def test_a_wrong_hinge_side_is_one_line_and_exit_code_2(tmp_path):
-    text = (KITCHEN / "scene.yaml").read_text()
-    for bad in ("[left, up]", "[left, left]", "[]", "middle"):
-        (tmp_path / "scene.yaml").write_text(text.replace("hinge: right", f"hinge: {bad}"))
-        for name in ("domain.pddl", "predicates.yaml"):
-            (tmp_path / name).write_text((KITCHEN / name).read_text())
-        run = subprocess.run([sys.executable, "-m", "cip_tamp.cli.main", "plan", "--domain",
-                              str(tmp_path / "scene.yaml"), "--goal", "(open door1)"], capture_output=True, text=True)
-        assert run.returncode == 2, run.stderr
-        assert run.stderr.count("\n") == 1 and "hinge" in run.stderr and "[left, right]" in run.stderr, run.stderr
+    run = subprocess.run([sys.executable, "-m", "cip_tamp.cli.main", "plan", "--domain",
+                          str(_scene_with_hinge(tmp_path, "[left, up]")), "--goal", "(open door1)"],
+                         capture_output=True, text=True, check=False)
+    assert run.returncode == 2, run.stderr
+    assert run.stderr.count("\n") == 1 and "hinge" in run.stderr and "[left, right]" in run.stderr, run.stderr
