@@ -40,6 +40,7 @@ from cip_tamp.tamp.planner import Plan, PlanningError, PlanStep, plan_task
 from cip_tamp.tamp.report import Attempt, Failure, RunReport, StepReport, run_failure
 from cip_tamp.tamp.scene_view import SceneView
 from cip_tamp.tamp.skill_attempt import executable, grasp_and_run
+from cip_tamp.tamp.travel_reach import first_gap
 from cip_tamp.world import World
 
 FREE_SPACE_PHASES = ("transit",)  # motions that must not touch anything
@@ -58,6 +59,7 @@ class Executor:
                                             self._joint_positions())
         self.motions = ArmMotions(self.planning_scene, self.profile)
         self._touches: list[str] = []
+        self._runnable: dict[str, CIP] = {}
 
     # ---- state -----------------------------------------------------------------------------------
     def _joint_positions(self) -> dict[str, dict[str, float]]:
@@ -68,6 +70,32 @@ class Executor:
 
     def plan(self, goal: Formula) -> Plan:
         return plan_task(self.domain, self.library, SceneView.from_world(self.world), goal)
+
+    def _skill(self, name: str) -> CIP:
+        """The library's skill ready to run, made so once per executor (binding π loads its weights)."""
+        if name not in self._runnable:
+            self._runnable[name] = executable(self.library.get(name))
+        return self._runnable[name]
+
+    def _part(self, step: PlanStep) -> tuple[CIP, str]:
+        skill = self._skill(step.skill)
+        return skill, step.binding[skill.spec.success.object]
+
+    def _refused(self, plan: Plan, report: RunReport, on_step: Callable[[StepReport], None] | None) -> bool:
+        """Before any of ``plan``'s motions: whether a step's part cannot be followed by the arm as far as
+        its β needs (:mod:`~cip_tamp.tamp.travel_reach`) -- then that step is reported failed, untried."""
+        steps = [self._part(step) for step in plan.steps]
+        t0 = time.perf_counter()
+        self._sync()
+        found = first_gap(self.planning_scene, steps)
+        if found is None:
+            return False
+        k, gap = found
+        report.steps.append(StepReport(str(plan.steps[k]), failure_reason=Failure.PART_UNREACHABLE, detail=str(gap),
+                                       planning_s=time.perf_counter() - t0))
+        if on_step is not None:
+            on_step(report.steps[-1])
+        return True
 
     def _record(self, reports: list[ExecutionReport]) -> float:
         for r in reports:
@@ -142,8 +170,7 @@ class Executor:
         attempt may have moved it), so a fallback grasp is planned to where the handle is now. A grasp
         with no head plan is skipped without counting (the arm has not moved), up to ``max_candidates``."""
         report = StepReport(str(step))
-        skill = executable(self.library.get(step.skill))
-        part = step.binding[skill.spec.success.object]
+        skill, part = self._part(step)
         self.world.activity.step, self.world.activity.part = str(step), part  # a recording's caption and camera
         tried: set[tuple] = set()
         executed, looked_from_home = 0, False
@@ -197,6 +224,8 @@ class Executor:
     def _go_home(self, seed: int = 0) -> bool:
         """The transit home from where the last retreat ended; without one (after a compliant back-off)
         the arm is first freed and retreats from wherever it is. Returns whether it got home."""
+        if not self._away_from_home():
+            return True
         if self.motions.last_retreat is None:
             self._sync()
             recover = plan_clear(self.planning_scene, self.world.arm_state()[0], seed)
@@ -236,7 +265,8 @@ class Executor:
         plan = self.plan(goal)  # a goal no skill reaches raises here: nothing has moved yet
         report.plan = [str(s) for s in plan.steps]
         report.task_planning_s = plan.grounding_s + plan.planning_s
-        queue, k, stopped = list(plan.steps), 0, False
+        stopped = self._refused(plan, report, on_step)
+        queue, k = [] if stopped else list(plan.steps), 0
         while queue:
             step = queue.pop(0)
             step_report = self.execute_step(step, self.seed + 100 * k)
@@ -247,7 +277,7 @@ class Executor:
             if step_report.success:
                 continue
             plan = self._replan(goal, report)
-            if plan is None:
+            if plan is None or self._refused(plan, report, on_step):
                 stopped = True
                 break
             queue = list(plan.steps)

@@ -31,6 +31,7 @@ class Phase(str, Enum):
 class Failure(str, Enum):
     """Why a step or an attempt stopped outside π; π's own ending is control's :class:`Reason`."""
 
+    PART_UNREACHABLE = "part_unreachable"  # the arm cannot follow the part as far as β needs (before any motion)
     NO_REACHABLE_GRASP = "no_reachable_grasp"
     NO_HEAD_PLAN = "no_head_plan"
     GRASP_FAILED = "grasp_failed"
@@ -176,4 +177,5 @@ def run_failure(report: RunReport | SequenceReport) -> str:
     if last is None or last.success:
         return "the goal does not hold after the plan ran"
     replan = f"; replanning found no plan: {report.replan_error}" if report.replan_error else ""
-    return f"{last.action} failed at {last.failure_text()}{replan}"
+    why = f": {last.detail}" if not last.attempts and last.detail else ""  # untried: the detail is all there is
+    return f"{last.action} failed at {last.failure_text()}{why}{replan}"

@@ -1,0 +1,106 @@
+"""Whether the arm can follow a part's handle as far as a skill's β needs it, checked before any motion.
+
+Why: a part the hand can grasp but not follow (a door turning out of the arm's reach as it opens) cost
+every grasp's head, π until it stuck, and a replan doing the same -- 20 s or more -- before the run
+failed with a reason (``no_head_plan``) that said nothing of reach. The check is IK alone, on the
+skill's own grasps held rigidly in the handle's frame, at fractions of travel from where the part
+starts to the nearest fraction β accepts. No collisions: other parts will have moved by then, and a
+grasp no IK reaches cannot be reached whatever the planner does -- so a gap found here is real.
+A skill without its own grasps is not checked (its grasps are perceived at the step).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+
+from cip_tamp.cip.grasps import ObjectGrasp
+from cip_tamp.cip.interface import CIP
+from cip_tamp.motion import PlanningScene
+from cip_tamp.robot import IKConfig, NoIKSolution, solve_ik
+from cip_tamp.scene.conditions import JointFraction, travel_fraction
+
+FRACTION_STEP = 0.25  # at most this far apart (fraction of travel) along the way: the wrist may run out mid-way
+IK = IKConfig(max_iterations=50, restarts=8, solutions=1)  # the grasp ranking's descents (ReachConfig)
+
+
+@dataclass(frozen=True)
+class ReachGap:
+    """No grasp of the skill follows ``part``'s handle to ``fraction``; the furthest any got is ``reached``
+    (None: not even where the part starts)."""
+
+    part: str
+    fraction: float
+    reached: float | None
+    grasps: int
+
+    def __str__(self) -> str:
+        furthest = "none reaches it where it starts" if self.reached is None else f"the furthest: {self.reached:.2f}"
+        return (f"the arm cannot follow {self.part}'s handle to {self.fraction:.2f} of its travel with any of "
+                f"the skill's {self.grasps} grasps ({furthest})")
+
+
+def target_fraction(start: float, beta: JointFraction) -> float:
+    """The fraction nearest ``start`` that β accepts: where the skill must take the part."""
+    low = 0.0 if beta.at_least is None else beta.at_least
+    high = 1.0 if beta.at_most is None else beta.at_most
+    return float(np.clip(start, low, high))
+
+
+def _fractions(start: float, target: float) -> np.ndarray:
+    n = max(1, int(np.ceil(abs(target - start) / FRACTION_STEP)))
+    return np.linspace(start, target, n + 1)
+
+
+def _followed(scene: PlanningScene, grasp: ObjectGrasp, poses: list, q: np.ndarray) -> int:
+    """How many of the handle ``poses`` the grasp is reached at in turn, each IK seeded from the last."""
+    for k, X_WH in enumerate(poses):
+        try:
+            q = solve_ik(scene.robot, grasp.in_world(X_WH), q, config=IK, rank=False)[0].q
+        except NoIKSolution:
+            return k
+    return len(poses)
+
+
+def scene_fraction(scene: PlanningScene, part: str) -> float:
+    """``part``'s fraction of travel at the planning scene's joint positions."""
+    obj, pt = scene.scene.part(part)
+    return float(travel_fraction(scene.joint_positions[obj.name][pt.joint], pt.closed, pt.open))
+
+
+def reach_gap(scene: PlanningScene, skill: CIP, part: str, start: float) -> ReachGap | None:
+    """The gap if no grasp of ``skill`` on ``part`` is reachable all the way from ``start`` (fraction of
+    travel) to the nearest fraction its β accepts; the other parts as in ``scene``. Best grasps first,
+    so a reachable part usually costs one grasp's descents."""
+    initiation = skill.initiation
+    if initiation is None or not initiation.grasps:
+        return None
+    obj, pt = scene.scene.part(part)
+    fractions = _fractions(start, target_fraction(start, skill.spec.success.joint))
+    positions = dict(scene.joint_positions[obj.name])
+    poses = [obj.link_poses({**positions, pt.joint: pt.closed + f * (pt.open - pt.closed)})[pt.handle_link]
+             for f in fractions]
+    home = np.asarray(scene.robot.spec.home, dtype=float)
+    furthest = 0
+    for i in initiation.ranked_by_success(list(range(len(initiation.grasps)))):
+        furthest = max(furthest, _followed(scene, initiation.grasps[i], poses, home))
+        if furthest == len(poses):
+            return None
+    reached = float(fractions[furthest - 1]) if furthest else None
+    return ReachGap(part, float(fractions[furthest]), reached, len(initiation.grasps))
+
+
+def first_gap(scene: PlanningScene, steps: Sequence[tuple[CIP, str]]) -> tuple[int, ReachGap] | None:
+    """The first of a plan's steps (its skill and the part β tests) whose part the arm cannot follow, and
+    the gap; each part starts where the plan's earlier steps leave it (their β's nearest fraction), else
+    where it is in ``scene`` (synced to the world)."""
+    start: dict[str, float] = {}
+    for k, (skill, part) in enumerate(steps):
+        begin = start.get(part, scene_fraction(scene, part))
+        gap = reach_gap(scene, skill, part, begin)
+        if gap is not None:
+            return k, gap
+        start[part] = target_fraction(begin, skill.spec.success.joint)
+    return None
