@@ -3,9 +3,11 @@
 Per plan step: perceive the part and rank its reachable grasps by the skill's initiation set I; plan
 the head from wherever the arm is (after the previous skill's retreat -- so the previous tail and this
 head are one stitched motion plan), approach, close Γ, run π until β or B, open, retreat. A failed
-attempt falls back to the next grasp (up to ``max_grasps``); after each step the state is re-grounded
-from the world and the step's effects checked; if they do not hold the task is replanned from the
-re-grounded state (up to ``max_replans``); the run ends with a transit home. The robot moves only under
+attempt falls back to the next grasp (up to ``max_grasps``), and so does one whose part fell back out of
+β after release; after each step the state is re-grounded from the world and the step's effects
+checked; if they do not hold the task is replanned from the re-grounded state (up to ``max_replans``);
+the run ends with a transit home. Before any motion of a plan, a step whose part the arm cannot follow
+as far as β needs fails at once (:mod:`~cip_tamp.tamp.travel_reach`). The robot moves only under
 control: nothing is teleported. This module orchestrates only: the grasps are ranked by
 :mod:`~cip_tamp.tamp.grasp_choice`, motions planned by :class:`~cip_tamp.motion.ArmMotions` and run by
 :mod:`~cip_tamp.control.execution`, Γ and π by :mod:`~cip_tamp.tamp.skill_attempt`.
@@ -37,10 +39,10 @@ from cip_tamp.tamp.grasp_choice import ranked_grasps
 from cip_tamp.tamp.grounding import GroundedState, ground, holds
 from cip_tamp.tamp.library import SkillLibrary
 from cip_tamp.tamp.planner import Plan, PlanningError, PlanStep, plan_task
-from cip_tamp.tamp.report import Attempt, Failure, RunReport, StepReport, run_failure
+from cip_tamp.tamp.report import Attempt, Failure, Phase, RunReport, StepReport, run_failure
 from cip_tamp.tamp.scene_view import SceneView
 from cip_tamp.tamp.skill_attempt import executable, grasp_and_run
-from cip_tamp.tamp.travel_reach import first_gap
+from cip_tamp.tamp.travel_reach import first_gap, scene_fraction
 from cip_tamp.world import World
 
 FREE_SPACE_PHASES = ("transit",)  # motions that must not touch anything
@@ -71,14 +73,11 @@ class Executor:
     def plan(self, goal: Formula) -> Plan:
         return plan_task(self.domain, self.library, SceneView.from_world(self.world), goal)
 
-    def _skill(self, name: str) -> CIP:
-        """The library's skill ready to run, made so once per executor (binding π loads its weights)."""
-        if name not in self._runnable:
-            self._runnable[name] = executable(self.library.get(name))
-        return self._runnable[name]
-
     def _part(self, step: PlanStep) -> tuple[CIP, str]:
-        skill = self._skill(step.skill)
+        """The step's skill ready to run (made so once per executor: binding π loads its weights), its part."""
+        if step.skill not in self._runnable:
+            self._runnable[step.skill] = executable(self.library.get(step.skill))
+        skill = self._runnable[step.skill]
         return skill, step.binding[skill.spec.success.object]
 
     def _refused(self, plan: Plan, report: RunReport, on_step: Callable[[StepReport], None] | None) -> bool:
@@ -157,12 +156,10 @@ class Executor:
         may be weaker than the effect its PDDL action claims."""
         report = self._try_grasps(step, seed)
         report.conclude()
-        if report.success:
-            missing = self._effects_missing(step)
-            report.effects_hold = not missing
-            if missing:
-                verb = "does" if len(missing) == 1 else "do"
-                report.effects_failed(f"re-grounded after the step, {' and '.join(missing)} {verb} not hold")
+        if report.success and (missing := self._effects_missing(step)):
+            verb = "does" if len(missing) == 1 else "do"
+            report.effects_failed(f"re-grounded after the step, {' and '.join(missing)} {verb} not hold")
+        report.effects_hold = report.success
         return report
 
     def _try_grasps(self, step: PlanStep, seed: int) -> StepReport:
@@ -198,12 +195,24 @@ class Executor:
             report.attempts.append(attempt)
             report.planning_s += attempt.planning_s
             report.execution_s += attempt.execution_s
-            if attempt.success:
+            if attempt.success and not self._fell_back(step, skill, part, attempt):
                 break
             if attempt.reason != Failure.NO_HEAD_PLAN:
                 executed += 1
                 self._go_home(seed + k)  # a safe start for the next grasp: heads plan well from home
         return report
+
+    def _fell_back(self, step: PlanStep, skill: CIP, part: str, attempt: Attempt) -> bool:
+        """Whether the part π left in β is out of β after release with the step's effects missing (it
+        slipped or sprang back): then ``attempt`` failed in its tail and another grasp is worth a try. A β
+        that still holds under missing effects is weaker than the effects: every grasp would end there."""
+        self._sync()
+        now = scene_fraction(self.planning_scene, part)
+        if skill.spec.success.joint(now) or not self._effects_missing(step):
+            return False
+        attempt.success, attempt.phase, attempt.reason = False, Phase.TAIL, Failure.EFFECTS_NOT_HELD
+        attempt.detail = f"{part} fell back to {now:.2f} of its travel after release ({skill.spec.success.joint})"
+        return True
 
     # ---- whole runs ------------------------------------------------------------------------------
     def _state(self) -> GroundedState:
