@@ -38,11 +38,12 @@ from cip_tamp.tamp.executor_config import ExecutorConfig
 from cip_tamp.tamp.grasp_choice import ranked_grasps
 from cip_tamp.tamp.grounding import GroundedState, ground, holds
 from cip_tamp.tamp.library import SkillLibrary
+from cip_tamp.tamp.plan_geometry import PlanGeometry
 from cip_tamp.tamp.planner import Plan, PlanningError, PlanStep, plan_task
 from cip_tamp.tamp.report import Attempt, Failure, Phase, RunReport, StepReport, run_failure
 from cip_tamp.tamp.scene_view import SceneView
 from cip_tamp.tamp.skill_attempt import executable, grasp_and_run
-from cip_tamp.tamp.travel_reach import first_gap, scene_fraction
+from cip_tamp.tamp.travel_reach import scene_fraction
 from cip_tamp.world import World
 
 FREE_SPACE_PHASES = ("transit",)  # motions that must not touch anything
@@ -62,6 +63,7 @@ class Executor:
         self.motions = ArmMotions(self.planning_scene, self.profile)
         self._touches: list[str] = []
         self._runnable: dict[str, CIP] = {}
+        self.geometry = PlanGeometry(self.planning_scene, self.profile, self._part, self._sync)
 
     # ---- state -----------------------------------------------------------------------------------
     def _joint_positions(self) -> dict[str, dict[str, float]]:
@@ -71,7 +73,10 @@ class Executor:
         self.planning_scene.sync(self._joint_positions())
 
     def plan(self, goal: Formula) -> Plan:
-        return plan_task(self.domain, self.library, SceneView.from_world(self.world), goal)
+        """The task plan from the world as it is, its steps ordered so the parts opened first do not block
+        the later steps' grasps where the plan allows (:class:`~cip_tamp.tamp.plan_geometry.PlanGeometry`)."""
+        plan = plan_task(self.domain, self.library, SceneView.from_world(self.world), goal)
+        return self.geometry.ordered(plan, goal, self.library)
 
     def _part(self, step: PlanStep) -> tuple[CIP, str]:
         """The step's skill ready to run (made so once per executor: binding π loads its weights), its part."""
@@ -82,19 +87,13 @@ class Executor:
 
     def _refused(self, plan: Plan, report: RunReport, on_step: Callable[[StepReport], None] | None) -> bool:
         """Before any of ``plan``'s motions: whether a step's part cannot be followed by the arm as far as
-        its β needs (:mod:`~cip_tamp.tamp.travel_reach`) -- then that step is reported failed, untried."""
-        steps = [self._part(step) for step in plan.steps]
-        t0 = time.perf_counter()
-        self._sync()
-        found = first_gap(self.planning_scene, steps)
-        if found is None:
-            return False
-        k, gap = found
-        report.steps.append(StepReport(str(plan.steps[k]), failure_reason=Failure.PART_UNREACHABLE, detail=str(gap),
-                                       planning_s=time.perf_counter() - t0))
-        if on_step is not None:
-            on_step(report.steps[-1])
-        return True
+        its β needs -- then that step is reported failed, untried."""
+        refusal = self.geometry.refusal(plan)
+        if refusal is not None:
+            report.steps.append(refusal)
+            if on_step is not None:
+                on_step(refusal)
+        return refusal is not None
 
     def _record(self, reports: list[ExecutionReport]) -> float:
         for r in reports:

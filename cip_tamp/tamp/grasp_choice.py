@@ -13,8 +13,9 @@ import numpy as np
 from cip_tamp.cip.grasp_search import find_grasps
 from cip_tamp.cip.interface import CIP
 from cip_tamp.cip.reachability import ReachableGrasp, reachable_grasps
-from cip_tamp.motion import PlanningScene
+from cip_tamp.motion import ApproachBlocked, PlannerProfile, PlanningScene, approach_path, pregrasp_pose
 from cip_tamp.perception import PerceptionError
+from cip_tamp.robot import IKConfig, NoIKSolution, solve_ik
 from cip_tamp.world import World
 
 
@@ -61,3 +62,23 @@ def ranked_grasps(world: World, scene: PlanningScene, skill: CIP, part: str,
               for r in search.reachable]
     ranked = [c for c in ranked if c.key not in tried]
     return sorted(ranked, key=lambda c: -c.score), search.rejected
+
+
+def approach_free(scene: PlanningScene, profile: PlannerProfile, skill: CIP, part: str) -> bool:
+    """Whether one of the skill's own grasps on ``part``, posed as in ``scene``, has a free grasp
+    configuration, a free pre-grasp and a free straight approach: what a head needs near the part (the
+    transit aside). A skill without its own grasps counts as free (its grasps are perceived at the step)."""
+    if skill.initiation is None:
+        return True
+    obj, pt = scene.scene.part(part)
+    home = np.asarray(scene.robot.spec.home, dtype=float)
+    reach = reachable_grasps(scene, skill.initiation.grasps, scene.link_pose(obj.name, pt.handle_link), q_start=home)
+    for r in reach.reachable:
+        try:
+            q_pre = solve_ik(scene.robot, pregrasp_pose(r.X_WG, profile), r.ik.q, config=IKConfig(restarts=1))[0].q
+            if scene.is_free(q_pre):
+                approach_path(scene, q_pre, r.X_WG, profile, frozenset({f"{obj.name}/{pt.handle_link}"}))
+                return True
+        except (NoIKSolution, ApproachBlocked):
+            continue
+    return False

@@ -11,7 +11,7 @@ A skill without its own grasps is not checked (its grasps are perceived at the s
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -54,12 +54,16 @@ def _fractions(start: float, target: float) -> np.ndarray:
     return np.linspace(start, target, n + 1)
 
 
-def _followed(scene: PlanningScene, grasp: ObjectGrasp, poses: list, q: np.ndarray) -> int:
-    """How many of the handle ``poses`` the grasp is reached at in turn, each IK seeded from the last."""
+def _followed(scene: PlanningScene, grasp: ObjectGrasp, poses: list, q: np.ndarray,
+              free: Callable[[int, np.ndarray], bool] | None = None) -> int:
+    """How many of the handle ``poses`` the grasp is reached at in turn, each IK seeded from the last
+    (and each configuration ``free`` there, if given)."""
     for k, X_WH in enumerate(poses):
         try:
             q = solve_ik(scene.robot, grasp.in_world(X_WH), q, config=IK, rank=False)[0].q
         except NoIKSolution:
+            return k
+        if free is not None and not free(k, q):
             return k
     return len(poses)
 
@@ -70,6 +74,39 @@ def scene_fraction(scene: PlanningScene, part: str) -> float:
     return float(travel_fraction(scene.joint_positions[obj.name][pt.joint], pt.closed, pt.open))
 
 
+def _travel(scene: PlanningScene, skill: CIP, part: str, start: float) -> tuple[np.ndarray, list, list]:
+    """Fractions from ``start`` to the nearest one β accepts, the part's joint and handle pose at each."""
+    obj, pt = scene.scene.part(part)
+    fractions = _fractions(start, target_fraction(start, skill.spec.success.joint))
+    joints = [pt.closed + f * (pt.open - pt.closed) for f in fractions]
+    positions = dict(scene.joint_positions[obj.name])
+    return fractions, joints, [obj.link_poses({**positions, pt.joint: q})[pt.handle_link] for q in joints]
+
+
+def follows_free(scene: PlanningScene, skill: CIP, part: str) -> bool:
+    """Whether a grasp of the skill follows ``part`` from where it is in ``scene`` to β's nearest fraction
+    (IK as :func:`reach_gap`) with the arm touching nothing but the part, the part posed at each fraction
+    and the other parts as in ``scene`` (then the part is put back). Why: an opened neighbour in the arm's
+    way as it pulls left π stuck with every grasp. True for a skill without its own grasps."""
+    initiation = skill.initiation
+    if initiation is None or not initiation.grasps:
+        return True
+    obj, pt = scene.scene.part(part)
+    _, joints, poses = _travel(scene, skill, part, scene_fraction(scene, part))
+    allowed = frozenset({f"{obj.name}/{pt.handle_link}", f"{obj.name}/{pt.link}"})
+
+    def free(k: int, q: np.ndarray) -> bool:
+        scene.sync({obj.name: {pt.joint: joints[k]}})
+        return not scene.colliding_pairs(q, allowed)
+
+    home = np.asarray(scene.robot.spec.home, dtype=float)
+    try:
+        return any(_followed(scene, initiation.grasps[i], poses, home, free) == len(poses)
+                   for i in initiation.ranked_by_success(list(range(len(initiation.grasps)))))
+    finally:
+        scene.sync({obj.name: {pt.joint: joints[0]}})
+
+
 def reach_gap(scene: PlanningScene, skill: CIP, part: str, start: float) -> ReachGap | None:
     """The gap if no grasp of ``skill`` on ``part`` is reachable all the way from ``start`` (fraction of
     travel) to the nearest fraction its β accepts; the other parts as in ``scene``. Best grasps first,
@@ -77,11 +114,7 @@ def reach_gap(scene: PlanningScene, skill: CIP, part: str, start: float) -> Reac
     initiation = skill.initiation
     if initiation is None or not initiation.grasps:
         return None
-    obj, pt = scene.scene.part(part)
-    fractions = _fractions(start, target_fraction(start, skill.spec.success.joint))
-    positions = dict(scene.joint_positions[obj.name])
-    poses = [obj.link_poses({**positions, pt.joint: pt.closed + f * (pt.open - pt.closed)})[pt.handle_link]
-             for f in fractions]
+    fractions, _, poses = _travel(scene, skill, part, start)
     home = np.asarray(scene.robot.spec.home, dtype=float)
     furthest = 0
     for i in initiation.ranked_by_success(list(range(len(initiation.grasps)))):
@@ -104,3 +137,14 @@ def first_gap(scene: PlanningScene, steps: Sequence[tuple[CIP, str]]) -> tuple[i
             return k, gap
         start[part] = target_fraction(begin, skill.spec.success.joint)
     return None
+
+
+def planned_positions(scene: PlanningScene, before: Sequence[tuple[CIP, str]]) -> dict[str, dict[str, float]]:
+    """The scene's joint positions with each part of ``before`` (skill, part) moved, in turn, to the
+    nearest fraction its skill's β accepts: the parts as those steps will leave them."""
+    positions = {name: dict(q) for name, q in scene.joint_positions.items()}
+    for skill, part in before:
+        obj, pt = scene.scene.part(part)
+        start = float(travel_fraction(positions[obj.name][pt.joint], pt.closed, pt.open))
+        positions[obj.name][pt.joint] = pt.closed + target_fraction(start, skill.spec.success.joint) * (pt.open - pt.closed)
+    return positions
