@@ -3,6 +3,8 @@ block goes first where the plan's preconditions allow (tamp/step_order.py)."""
 
 from __future__ import annotations
 
+import pytest
+
 from cip_tamp.cip.spec import PddlAction
 from cip_tamp.tamp import parse_goal
 from cip_tamp.tamp.grounding import GroundedState
@@ -53,3 +55,40 @@ def test_a_step_is_never_moved_before_its_preconditions_hold():
     plan = [_step("open_door", "door1"), _step("open_drawer", "drawer1"), _step("open_door", "door2")]
     drawer_first = ordered(plan, STATE, GOAL, _action, lambda step, before: step.skill == "open_door" and bool(before))
     assert _names(drawer_first) == ["door1", "drawer1", "door2"]
+
+
+# kitchen_three scene 8 (docs/scenes.md): door2, opened first as the task planner orders it, stands in the
+# arm's way as it pulls door1 open -- every grasp stuck, twice; opened after door1 it is in no one's way.
+def _door_skill():
+    import dataclasses
+
+    from cip_tamp.cip.initiation import GraspInitiationSet
+    from cip_tamp.tamp import SkillLibrary
+
+    skill = SkillLibrary.load().get("open_door")
+    return dataclasses.replace(skill, initiation=GraspInitiationSet.from_dict(skill.initiation_data))
+
+
+@pytest.mark.slow
+def test_a_door_opened_beside_another_blocks_its_pull_and_is_ordered_after_it(panda):
+    from cip_tamp.motion import PlanningScene, load_profile
+    from cip_tamp.scene import load_domain
+    from cip_tamp.tamp.plan_geometry import PlanGeometry
+    from cip_tamp.tamp.travel_reach import follows_free
+
+    profile = load_profile("default")
+    scene = PlanningScene(panda, load_domain("kitchen_three").sample_scene(8), profile.collision)
+    closed = {name: dict(q) for name, q in scene.joint_positions.items()}
+    door = _door_skill()
+    assert follows_free(scene, door, "door1")
+    door2 = scene.scene.part("door2")[1]
+    scene.sync({"cabinet2": {door2.joint: door2.closed + 0.8 * (door2.open - door2.closed)}})
+    assert not follows_free(scene, door, "door1")  # the opened door2 is an obstacle to door1's pull
+    assert follows_free(scene, door, "door2") and scene.joint_positions["cabinet2"][door2.joint] > 1.0
+
+    geometry = PlanGeometry(scene, profile, lambda s: (door, s.objects[0]), lambda: scene.sync(closed))
+    doors = [_step("open_door", f"door{k}") for k in (3, 2, 1)]
+    state = GroundedState({f"door{k}": "door" for k in (1, 2, 3)}, frozenset(), {"door": "object"})
+    goal = parse_goal("(and (open door1) (open door2) (open door3))")
+    assert _names(ordered(doors, state, goal, _action, geometry.blocked)) == ["door3", "door1", "door2"]
+    assert scene.joint_positions == closed  # the checks put the scene back as the world is
