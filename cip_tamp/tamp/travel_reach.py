@@ -5,8 +5,10 @@ every grasp's head, π until it stuck, and a replan doing the same -- 20 s or mo
 failed with a reason (``no_head_plan``) that said nothing of reach. The check is IK alone, on the
 skill's own grasps held rigidly in the handle's frame, at fractions of travel from where the part
 starts to the nearest fraction β accepts. No collisions: other parts will have moved by then, and a
-grasp no IK reaches cannot be reached whatever the planner does -- so a gap found here is real.
-A skill without its own grasps is not checked (its grasps are perceived at the step).
+grasp no IK reaches (in 8 descents per pose) is not reached whatever the planner does. A skill without
+its own grasps is not checked (its grasps are perceived at the step). The same following, with the arm
+checked against the other parts as earlier steps leave them (:func:`follows_free`,
+:func:`planned_positions`), tells the step order which steps an opened part would block.
 """
 
 from __future__ import annotations
