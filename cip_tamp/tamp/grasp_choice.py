@@ -12,11 +12,13 @@ import numpy as np
 
 from cip_tamp.cip.grasp_search import find_grasps
 from cip_tamp.cip.interface import CIP
-from cip_tamp.cip.reachability import ReachableGrasp, reachable_grasps
+from cip_tamp.cip.reachability import ReachableGrasp, ReachConfig, grasp_solutions, reachable_grasps
 from cip_tamp.motion import ApproachBlocked, PlannerProfile, PlanningScene, approach_path, pregrasp_pose
 from cip_tamp.perception import PerceptionError
 from cip_tamp.robot import IKConfig, NoIKSolution, solve_ik
 from cip_tamp.world import World
+
+FIRST_SOLUTION = ReachConfig(solutions=1, rank=False)  # is a grasp reachable at all: the first IK solution
 
 
 class Candidate(NamedTuple):
@@ -67,17 +69,22 @@ def ranked_grasps(world: World, scene: PlanningScene, skill: CIP, part: str,
 def approach_free(scene: PlanningScene, profile: PlannerProfile, skill: CIP, part: str) -> bool:
     """Whether one of the skill's own grasps on ``part``, posed as in ``scene``, has a free grasp
     configuration, a free pre-grasp and a free straight approach: what a head needs near the part (the
-    transit aside). A skill without its own grasps counts as free (its grasps are perceived at the step)."""
-    if skill.initiation is None:
+    transit aside). Best grasps first, one IK solution each, until one passes (a ranking of every grasp's
+    several solutions cost 0.6 s a call). A skill without its own grasps counts as free (its grasps are
+    perceived at the step)."""
+    initiation = skill.initiation
+    if initiation is None:
         return True
     obj, pt = scene.scene.part(part)
+    X_WO, allowed = scene.link_pose(obj.name, pt.handle_link), frozenset({f"{obj.name}/{pt.handle_link}"})
     home = np.asarray(scene.robot.spec.home, dtype=float)
-    reach = reachable_grasps(scene, skill.initiation.grasps, scene.link_pose(obj.name, pt.handle_link), q_start=home)
-    for r in reach.reachable:
+    for i in initiation.ranked_by_success(list(range(len(initiation.grasps)))):
+        X_WG = initiation.grasps[i].in_world(X_WO)
         try:
-            q_pre = solve_ik(scene.robot, pregrasp_pose(r.X_WG, profile), r.ik.q, config=IKConfig(restarts=1))[0].q
-            if scene.is_free(q_pre):
-                approach_path(scene, q_pre, r.X_WG, profile, frozenset({f"{obj.name}/{pt.handle_link}"}))
+            q = grasp_solutions(scene, X_WG, FIRST_SOLUTION, home)[0].q
+            q_pre = solve_ik(scene.robot, pregrasp_pose(X_WG, profile), q, config=IKConfig(restarts=1))[0].q
+            if scene.is_free(q) and scene.is_free(q_pre):
+                approach_path(scene, q_pre, X_WG, profile, allowed)
                 return True
         except (NoIKSolution, ApproachBlocked):
             continue

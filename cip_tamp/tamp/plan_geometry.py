@@ -30,15 +30,24 @@ class PlanGeometry:
     def __init__(self, scene: PlanningScene, profile: PlannerProfile, part: Callable[[PlanStep], tuple[CIP, str]],
                  sync: Callable[[], None]) -> None:
         self.scene, self.profile, self.part, self.sync = scene, profile, part, sync
+        self._blocked: dict[tuple[str, frozenset[str]], bool] = {}  # one ordering's answers: asked again and again
 
     def ordered(self, plan: Plan, goal: Formula, library: SkillLibrary) -> Plan:
         """``plan`` with its steps in the order :func:`~cip_tamp.tamp.step_order.ordered` gives."""
+        self._blocked.clear()  # the world has moved since the last plan
         steps = ordered(plan.steps, plan.state, goal, lambda s: library.get(s.skill).spec.pddl, self.blocked)
         return dataclasses.replace(plan, steps=tuple(steps))
 
     def blocked(self, step: PlanStep, before: Sequence[PlanStep]) -> bool:
         """Whether, with the parts as ``before`` leaves them, no grasp of the step's skill has a free approach
-        or none follows its part to β with the arm free of the other parts."""
+        or none follows its part to β with the arm free of the other parts (the answer depends on which
+        steps come before, not on their order)."""
+        key = (str(step), frozenset(str(s) for s in before))
+        if key not in self._blocked:
+            self._blocked[key] = self._check(step, before)
+        return self._blocked[key]
+
+    def _check(self, step: PlanStep, before: Sequence[PlanStep]) -> bool:
         self.sync()
         self.scene.sync(planned_positions(self.scene, [self.part(s) for s in before]))
         try:
