@@ -167,8 +167,9 @@ def _save(data: dict[str, Any], path: Path | str) -> Path:
 def run_failure(report: RunReport | SequenceReport) -> str:
     """Why a run failed, in one line ('' if it succeeded). A run stops on a failed step (no replan left,
     or replanning found no plan), so a failed last step is the one that finally failed -- an earlier
-    failure a replan redid is not; with every step done, the goal itself did not hold at the end. A
-    sequence of goals names its first failed goal."""
+    failure a replan redid is not; with every step done, the goal itself did not hold at the end. A step
+    refused untried (``part_unreachable``) adds its detail: there is no attempt to look at. A sequence of
+    goals names its first failed goal."""
     if report.success:
         return ""
     if isinstance(report, SequenceReport):
