@@ -20,6 +20,7 @@ from cip_tamp.cli.goal_args import check_goals
 from cip_tamp.errors import CipTampError
 from cip_tamp.tamp.evaluation import run_scene, summary
 from cip_tamp.tamp.goals import Goal, parse_goal
+from cip_tamp.tamp.library import SkillLibrary
 from cip_tamp.tamp.session import RunRequest
 
 DEFAULT_SCENES = 10  # per family: the minimum
@@ -77,7 +78,7 @@ def run(quick: bool = False, scenes: int | None = None, families: str | None = N
     names = _chosen(families)
     count = scenes if scenes is not None else QUICK_SCENES if quick else DEFAULT_SCENES
     for name in names:  # bad input (a family's goal no skill reaches, a missing skill) before any scene
-        check_goals(name, [Goal(FAMILIES[name], parse_goal(FAMILIES[name]))], None, 0)
+        check_goals(name, [Goal(FAMILIES[name], parse_goal(FAMILIES[name]))], SkillLibrary.load(), 0)
     measured: dict[str, list[dict[str, Any]]] = {}
     interrupted = False
     try:

@@ -18,6 +18,7 @@ from cip_tamp.cli.goal_args import plan_in_reset_scene
 from cip_tamp.scene import available_domains, load_domain, load_planning_domain
 from cip_tamp.scene.clearance import clashes
 from cip_tamp.tamp.goals import parse_goal
+from cip_tamp.tamp.library import SkillLibrary
 
 FAMILIES = load_benchmark("composition").FAMILIES
 NEW = [name for name in FAMILIES if name != "kitchen"]
@@ -64,7 +65,7 @@ def test_clashes_names_cabinets_drawn_into_each_other(tmp_path):
 
 
 def _steps(name: str) -> list[str]:
-    return [str(s) for s in plan_in_reset_scene(name, parse_goal(FAMILIES[name]), None, 0).steps]
+    return [str(s) for s in plan_in_reset_scene(name, parse_goal(FAMILIES[name]), SkillLibrary.load(), 0).steps]
 
 
 @pytest.mark.parametrize("name", FAMILIES)
@@ -85,7 +86,8 @@ def test_a_family_that_composes_today_runs_to_its_goal(name, tmp_path):
                 "--out", str(tmp_path))
     report = json.loads((tmp_path / "report.json").read_text())
     assert done.returncode == 0 and report["success"], (done.stderr[-2000:], report["failure"])
-    assert [s["action"] for s in report["steps"]] == _steps(name)
+    assert [s["action"] for s in report["steps"]] == report["plan"]  # each step ran once, no replan
+    assert sorted(report["plan"]) == sorted(_steps(name))  # the planner's steps, maybe reordered (step_order.py)
 
 
 def test_a_second_cabinets_door_blocks_only_its_own_drawer():
