@@ -30,20 +30,22 @@ def _applied(state: GroundedState, action: PddlAction, step: PlanStep) -> Ground
 
 
 def _next(ready: list[PlanStep], done: list[PlanStep], blocked: Blocked) -> PlanStep:
-    """The first of the ``ready`` steps not blocked now that blocks none of the others not blocked now;
-    else the first not blocked now; else the first."""
-    free = [s for s in ready if not blocked(s, done)]
-    for step in free:
-        if not any(blocked(other, [*done, step]) for other in free if other is not step):
+    """The first of the ``ready`` steps that blocks none of the others not blocked now; else the first.
+    A step blocked now stays eligible: deferring it cannot unblock it (later steps only open more), and
+    deferring one measured blocked while a grasp still worked sent the arm on a long transit past an
+    opened door at the end (kitchen_three scene 7)."""
+    unblocked = [s for s in ready if not blocked(s, done)]
+    for step in ready:
+        if not any(blocked(other, [*done, step]) for other in unblocked if other is not step):
             return step
-    return free[0] if free else ready[0]
+    return ready[0]
 
 
 def ordered(steps: Sequence[PlanStep], state: GroundedState, goal: Formula,
             action: Callable[[PlanStep], PddlAction], blocked: Blocked) -> list[PlanStep]:
     """``steps`` reordered greedily: next, of the remaining steps whose preconditions hold (in the
-    planner's order), the first that is not ``blocked`` by the steps placed before it and does not block
-    another such (:func:`_next`). The planner's order if the result would not be valid."""
+    planner's order), the first that does not block another one not blocked now (:func:`_next`). The
+    planner's order if the result would not be valid."""
     remaining, done, now = list(steps), [], state
     while remaining:
         ready = [s for s in remaining if all(holds(f, now, s.binding) for f in action(s).preconditions)]
