@@ -3,9 +3,11 @@
 Per plan step: perceive the part and rank its reachable grasps by the skill's initiation set I; plan
 the head from wherever the arm is (after the previous skill's retreat -- so the previous tail and this
 head are one stitched motion plan), approach, close Γ, run π until β or B, open, retreat. A failed
-attempt falls back to the next grasp (up to ``max_grasps``); after each step the state is re-grounded
-from the world and the step's effects checked; if they do not hold the task is replanned from the
-re-grounded state (up to ``max_replans``); the run ends with a transit home. The robot moves only under
+attempt falls back to the next grasp (up to ``max_grasps``), and so does one whose part fell back out of
+β after release; after each step the state is re-grounded from the world and the step's effects
+checked; if they do not hold the task is replanned from the re-grounded state (up to ``max_replans``);
+the run ends with a transit home. Before any motion of a plan, a step whose part the arm cannot follow
+as far as β needs fails at once (:mod:`~cip_tamp.tamp.travel_reach`). The robot moves only under
 control: nothing is teleported. This module orchestrates only: the grasps are ranked by
 :mod:`~cip_tamp.tamp.grasp_choice`, motions planned by :class:`~cip_tamp.motion.ArmMotions` and run by
 :mod:`~cip_tamp.control.execution`, Γ and π by :mod:`~cip_tamp.tamp.skill_attempt`.
@@ -37,10 +39,12 @@ from cip_tamp.tamp.executor_config import ExecutorConfig
 from cip_tamp.tamp.grasp_choice import ranked_grasps
 from cip_tamp.tamp.grounding import GroundedState, ground, holds
 from cip_tamp.tamp.library import SkillLibrary
+from cip_tamp.tamp.plan_geometry import PlanGeometry
 from cip_tamp.tamp.planner import Plan, PlanningError, PlanStep, plan_task
-from cip_tamp.tamp.report import Attempt, Failure, RunReport, StepReport, run_failure
+from cip_tamp.tamp.report import Attempt, Failure, Phase, RunReport, StepReport, run_failure
 from cip_tamp.tamp.scene_view import SceneView
 from cip_tamp.tamp.skill_attempt import executable, grasp_and_run
+from cip_tamp.tamp.travel_reach import scene_fraction
 from cip_tamp.world import World
 
 
@@ -58,6 +62,8 @@ class Executor:
         self.motions = ArmMotions(self.planning_scene, self.profile)
         self._touches: list[str] = []
         self._released: frozenset[str] = frozenset()  # the part the hand last let go of (contacts.py)
+        self._runnable: dict[str, CIP] = {}
+        self.geometry = PlanGeometry(self.planning_scene, self.profile, self._part, self._sync)
 
     # ---- state -----------------------------------------------------------------------------------
     def _joint_positions(self) -> dict[str, dict[str, float]]:
@@ -67,7 +73,27 @@ class Executor:
         self.planning_scene.sync(self._joint_positions())
 
     def plan(self, goal: Formula) -> Plan:
-        return plan_task(self.domain, self.library, SceneView.from_world(self.world), goal)
+        """The task plan from the world as it is, its steps ordered so the parts opened first do not block
+        the later steps' grasps where the plan allows (:class:`~cip_tamp.tamp.plan_geometry.PlanGeometry`)."""
+        plan = plan_task(self.domain, self.library, SceneView.from_world(self.world), goal)
+        return self.geometry.ordered(plan, goal, self.library)
+
+    def _part(self, step: PlanStep) -> tuple[CIP, str]:
+        """The step's skill ready to run (made so once per executor: binding π loads its weights), its part."""
+        if step.skill not in self._runnable:
+            self._runnable[step.skill] = executable(self.library.get(step.skill))
+        skill = self._runnable[step.skill]
+        return skill, step.binding[skill.spec.success.object]
+
+    def _refused(self, plan: Plan, report: RunReport, on_step: Callable[[StepReport], None] | None) -> bool:
+        """Before any of ``plan``'s motions: whether a step's part cannot be followed by the arm as far as
+        its β needs -- then that step is reported failed, untried."""
+        refusal = self.geometry.refusal(plan)
+        if refusal is not None:
+            report.steps.append(refusal)
+            if on_step is not None:
+                on_step(refusal)
+        return refusal is not None
 
     def _record(self, reports: list[ExecutionReport]) -> float:
         self._touches += unexpected_touches(reports, self._released)
@@ -128,12 +154,10 @@ class Executor:
         may be weaker than the effect its PDDL action claims."""
         report = self._try_grasps(step, seed)
         report.conclude()
-        if report.success:
-            missing = self._effects_missing(step)
-            report.effects_hold = not missing
-            if missing:
-                verb = "does" if len(missing) == 1 else "do"
-                report.effects_failed(f"re-grounded after the step, {' and '.join(missing)} {verb} not hold")
+        if report.success and (missing := self._effects_missing(step)):
+            verb = "does" if len(missing) == 1 else "do"
+            report.effects_failed(f"re-grounded after the step, {' and '.join(missing)} {verb} not hold")
+        report.effects_hold = report.success
         return report
 
     def _try_grasps(self, step: PlanStep, seed: int) -> StepReport:
@@ -141,8 +165,7 @@ class Executor:
         attempt may have moved it), so a fallback grasp is planned to where the handle is now. A grasp
         with no head plan is skipped without counting (the arm has not moved), up to ``max_candidates``."""
         report = StepReport(str(step))
-        skill = executable(self.library.get(step.skill))
-        part = step.binding[skill.spec.success.object]
+        skill, part = self._part(step)
         self.world.activity.step, self.world.activity.part = str(step), part  # a recording's caption and camera
         tried: set[tuple] = set()
         executed, looked_from_home = 0, False
@@ -170,12 +193,24 @@ class Executor:
             report.attempts.append(attempt)
             report.planning_s += attempt.planning_s
             report.execution_s += attempt.execution_s
-            if attempt.success:
+            if attempt.success and not self._fell_back(step, skill, part, attempt):
                 break
             if attempt.reason != Failure.NO_HEAD_PLAN:
                 executed += 1
                 self._go_home(seed + k)  # a safe start for the next grasp: heads plan well from home
         return report
+
+    def _fell_back(self, step: PlanStep, skill: CIP, part: str, attempt: Attempt) -> bool:
+        """Whether the part π left in β is out of β after release with the step's effects missing (it
+        slipped or sprang back): then ``attempt`` failed in its tail and another grasp is worth a try. A β
+        that still holds under missing effects is weaker than the effects: every grasp would end there."""
+        self._sync()
+        now = scene_fraction(self.planning_scene, part)
+        if skill.spec.success.joint(now) or not self._effects_missing(step):
+            return False
+        attempt.success, attempt.phase, attempt.reason = False, Phase.TAIL, Failure.EFFECTS_NOT_HELD
+        attempt.detail = f"{part} fell back to {now:.2f} of its travel after release ({skill.spec.success.joint})"
+        return True
 
     # ---- whole runs ------------------------------------------------------------------------------
     def _state(self) -> GroundedState:
@@ -196,6 +231,8 @@ class Executor:
     def _go_home(self, seed: int = 0) -> bool:
         """The transit home from where the last retreat ended; without one (after a compliant back-off)
         the arm is first freed and retreats from wherever it is. Returns whether it got home."""
+        if not self._away_from_home():
+            return True
         if self.motions.last_retreat is None:
             self._sync()
             recover = plan_clear(self.planning_scene, self.world.arm_state()[0], seed)
@@ -235,7 +272,8 @@ class Executor:
         plan = self.plan(goal)  # a goal no skill reaches raises here: nothing has moved yet
         report.plan = [str(s) for s in plan.steps]
         report.task_planning_s = plan.grounding_s + plan.planning_s
-        queue, k, stopped = list(plan.steps), 0, False
+        stopped = self._refused(plan, report, on_step)
+        queue, k = [] if stopped else list(plan.steps), 0
         while queue:
             step = queue.pop(0)
             step_report = self.execute_step(step, self.seed + 100 * k)
@@ -246,7 +284,7 @@ class Executor:
             if step_report.success:
                 continue
             plan = self._replan(goal, report)
-            if plan is None:
+            if plan is None or self._refused(plan, report, on_step):
                 stopped = True
                 break
             queue = list(plan.steps)

@@ -12,10 +12,13 @@ import numpy as np
 
 from cip_tamp.cip.grasp_search import find_grasps
 from cip_tamp.cip.interface import CIP
-from cip_tamp.cip.reachability import ReachableGrasp, reachable_grasps
-from cip_tamp.motion import PlanningScene
+from cip_tamp.cip.reachability import ReachableGrasp, ReachConfig, grasp_solutions, reachable_grasps
+from cip_tamp.motion import ApproachBlocked, PlannerProfile, PlanningScene, approach_path, pregrasp_pose
 from cip_tamp.perception import PerceptionError
+from cip_tamp.robot import IKConfig, NoIKSolution, solve_ik
 from cip_tamp.world import World
+
+FIRST_SOLUTION = ReachConfig(solutions=1, rank=False)  # is a grasp reachable at all: the first IK solution
 
 
 class Candidate(NamedTuple):
@@ -62,3 +65,28 @@ def ranked_grasps(world: World, scene: PlanningScene, skill: CIP, part: str,
               for r in search.reachable]
     ranked = [c for c in ranked if c.key not in tried]
     return sorted(ranked, key=lambda c: -c.score), search.rejected
+
+
+def approach_free(scene: PlanningScene, profile: PlannerProfile, skill: CIP, part: str) -> bool:
+    """Whether one of the skill's own grasps on ``part``, posed as in ``scene``, has a free grasp
+    configuration, a free pre-grasp and a free straight approach: what a head needs near the part (the
+    transit aside). Best grasps first, one IK solution each, until one passes (a ranking of every grasp's
+    several solutions cost 0.6 s a call). A skill without its own grasps counts as free (its grasps are
+    perceived at the step)."""
+    initiation = skill.initiation
+    if initiation is None:
+        return True
+    obj, pt = scene.scene.part(part)
+    X_WO, allowed = scene.link_pose(obj.name, pt.handle_link), frozenset({f"{obj.name}/{pt.handle_link}"})
+    home = np.asarray(scene.robot.spec.home, dtype=float)
+    for i in initiation.ranked_by_success(list(range(len(initiation.grasps)))):
+        X_WG = initiation.grasps[i].in_world(X_WO)
+        try:
+            q = grasp_solutions(scene, X_WG, FIRST_SOLUTION, home)[0].q
+            q_pre = solve_ik(scene.robot, pregrasp_pose(X_WG, profile), q, config=IKConfig(restarts=1))[0].q
+            if scene.is_free(q) and scene.is_free(q_pre):
+                approach_path(scene, q_pre, X_WG, profile, allowed)
+                return True
+        except (NoIKSolution, ApproachBlocked):
+            continue
+    return False

@@ -31,6 +31,7 @@ class Phase(str, Enum):
 class Failure(str, Enum):
     """Why a step or an attempt stopped outside π; π's own ending is control's :class:`Reason`."""
 
+    PART_UNREACHABLE = "part_unreachable"  # the arm cannot follow the part as far as β needs (before any motion)
     NO_REACHABLE_GRASP = "no_reachable_grasp"
     NO_HEAD_PLAN = "no_head_plan"
     GRASP_FAILED = "grasp_failed"
@@ -166,8 +167,9 @@ def _save(data: dict[str, Any], path: Path | str) -> Path:
 def run_failure(report: RunReport | SequenceReport) -> str:
     """Why a run failed, in one line ('' if it succeeded). A run stops on a failed step (no replan left,
     or replanning found no plan), so a failed last step is the one that finally failed -- an earlier
-    failure a replan redid is not; with every step done, the goal itself did not hold at the end. A
-    sequence of goals names its first failed goal."""
+    failure a replan redid is not; with every step done, the goal itself did not hold at the end. A step
+    refused untried (``part_unreachable``) adds its detail: there is no attempt to look at. A sequence of
+    goals names its first failed goal."""
     if report.success:
         return ""
     if isinstance(report, SequenceReport):
@@ -176,4 +178,5 @@ def run_failure(report: RunReport | SequenceReport) -> str:
     if last is None or last.success:
         return "the goal does not hold after the plan ran"
     replan = f"; replanning found no plan: {report.replan_error}" if report.replan_error else ""
-    return f"{last.action} failed at {last.failure_text()}{replan}"
+    why = f": {last.detail}" if not last.attempts and last.detail else ""  # untried: the detail is all there is
+    return f"{last.action} failed at {last.failure_text()}{why}{replan}"
