@@ -18,11 +18,13 @@ from typing import Any
 
 from cip_tamp.cli.goal_args import check_goals
 from cip_tamp.errors import CipTampError
+from cip_tamp.paths import data_dir
 from cip_tamp.tamp.evaluation import run_scene, summary
 from cip_tamp.tamp.goals import Goal, parse_goal
 from cip_tamp.tamp.library import SkillLibrary
 from cip_tamp.tamp.session import RunRequest
 
+SHIPPED = (data_dir("skills"),)  # the shipped skills alone: a user's library never moves the figures
 DEFAULT_SCENES = 10  # per family: the minimum
 QUICK_SCENES = 2
 
@@ -64,7 +66,7 @@ def _family(name: str, scenes: int, rows: list[dict[str, Any]], say: Callable[[s
     formula = parse_goal(goal)
     for seed in range(scenes):
         t0 = time.perf_counter()
-        row = run_scene(RunRequest(name, goal, formula, seed))
+        row = run_scene(RunRequest(name, goal, formula, seed, skills=SHIPPED))
         rows.append(row)
         outcome = "ok" if row["success"] else row["reason"]
         say(f"composition: {name} scene {seed + 1}/{scenes} (seed {seed}): {outcome} "
@@ -78,7 +80,7 @@ def run(quick: bool = False, scenes: int | None = None, families: str | None = N
     names = _chosen(families)
     count = scenes if scenes is not None else QUICK_SCENES if quick else DEFAULT_SCENES
     for name in names:  # bad input (a family's goal no skill reaches, a missing skill) before any scene
-        check_goals(name, [Goal(FAMILIES[name], parse_goal(FAMILIES[name]))], SkillLibrary.load(), 0)
+        check_goals(name, [Goal(FAMILIES[name], parse_goal(FAMILIES[name]))], SkillLibrary.layered(SHIPPED), 0)
     measured: dict[str, list[dict[str, Any]]] = {}
     interrupted = False
     try:

@@ -16,6 +16,7 @@ from pathlib import Path
 
 import numpy as np
 
+from cip_tamp.paths import data_dir
 from cip_tamp.robot.model import RobotModel
 from cip_tamp.world import World
 
@@ -42,7 +43,7 @@ def _run_s(seed: int, record: bool) -> tuple[float, float, bool]:
     from cip_tamp.tamp.library import SkillLibrary
     from cip_tamp.tamp.session import RunRequest, execute_goal
 
-    library = SkillLibrary.load(None)
+    library = SkillLibrary.load(data_dir("skills"))  # the shipped skills, never a user's
     with tempfile.TemporaryDirectory() as out:
         request = RunRequest("kitchen", "(open drawer1)", parse_goal("(open drawer1)"), seed, out=Path(out),
                              record=record)
