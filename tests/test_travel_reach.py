@@ -53,3 +53,30 @@ def test_the_nearest_fraction_beta_accepts():
     assert target_fraction(0.9, JointFraction(at_least=0.8)) == 0.9  # already open: no travel to check
     assert target_fraction(0.9, JointFraction(at_most=0.05)) == 0.05
     assert target_fraction(0.5, JointFraction(0.2, 0.3)) == 0.3
+
+
+def _with_grasps(name: str):
+    import dataclasses
+
+    from cip_tamp.cip.initiation import GraspInitiationSet
+    from cip_tamp.tamp import SkillLibrary
+
+    skill = SkillLibrary.load().get(name)
+    return dataclasses.replace(skill, initiation=GraspInitiationSet.from_dict(skill.initiation_data))
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("family", ["kitchen_two_right", "kitchen_stacked"])
+def test_a_familys_parts_are_followed_as_far_as_beta_needs_by_the_shipped_skills(panda, family):
+    """A family is a kitchen the arm can work: kitchen_two_right's outer door turned 17-23 deg was
+    followed to 0.6 of its travel only, by no grasp of open_door's 12 (each |tilt| <= 0.4 rad about the bar)."""
+    from cip_tamp.motion import PlanningScene, load_profile
+    from cip_tamp.scene import load_domain
+    from cip_tamp.tamp.travel_reach import first_gap
+
+    door, drawer = _with_grasps("open_door"), _with_grasps("open_drawer")
+    steps = [(door, "door1"), (drawer, "drawer1"), (door, "door2"), (drawer, "drawer2")]
+    collision = load_profile("default").collision
+    for seed in (0, 1, 2):
+        scene = PlanningScene(panda, load_domain(family).sample_scene(seed), collision)
+        assert first_gap(scene, steps) is None, (family, seed)

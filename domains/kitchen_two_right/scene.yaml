@@ -1,23 +1,27 @@
 # Two kitchens on the robot's right: cabinet1 where the kitchen's stands (just right of the mid-line),
-# cabinet2 further right, turned 17-23 deg to face the robot; both doors hinged on the right. Goal: both
+# cabinet2 further right, turned 27-33 deg to face the robot; both doors hinged on the right. Goal: both
 # drawers open (4 steps). A composition family (docs/scenes.md, `cip-tamp bench composition`).
 #
 # Why these ranges:
 # - Each cabinet is the kitchen's (domains/kitchen/scene.yaml says why), written once below.
-# - cabinet2 turned towards the robot: square to the x axis at y = -0.5 m, its door 80 % open (the
-#   success threshold) put the handle at (0.28, -0.70) m, where no grasp of the reach check had an IK
-#   solution; turned by 20 deg its hinge comes forward and 8-12 of 36 grasps (the approach turned 0.6-1.2
-#   rad about the bar) reach it.
+# - cabinet2 turned towards the robot, as far as the shipped open_door's grasps reach: its 12 grasps
+#   (approach turned at most 0.4 rad about the bar) held rigidly as the door opens (the reach check,
+#   cip_tamp/tamp/travel_reach.py) follow door2's handle only to 0.6 of its travel (beta needs 0.8) with
+#   cabinet2 turned 17 deg at x 0.58-0.62, y -0.56 to -0.62 m, or 23 deg at y -0.60 m and further out
+#   (turned 17-23 deg, 0 of 10 scenes ran); turned 27-33 deg they follow it to 0.8 at every corner of
+#   these ranges (turned 27 deg at y -0.64 m: 0.6 again). The
+#   Panda itself reaches further: turned 20 deg, grasps with the approach turned 0.6-1.2 rad follow door2 to
+#   0.8 (IK, 300 iterations), so the limit there was the skill's grasp set, not the arm.
 # - Turned, its front corner comes towards cabinet1's door swing: cabinet1's door open to its 105 deg
-#   stop reaches 8.5 cm past its hinge, 0.3 m out. Centres 0.46-0.54 m apart across y keep every part,
-#   closed, half or fully open, 1 cm clear of the other cabinet in 200 of 200 seeds
-#   (cip_tamp/scene/clearance.py); 0.43-0.51 m clashed in 3 of 100 (door1 at its stop, door2 half open).
+#   stop reaches 8.5 cm past its hinge, 0.3 m out. Turned 27-33 deg with cabinet1 at y -0.12 to -0.08 m,
+#   7 of 200 seeds came within 1 cm; cabinet1 2 cm further left (y -0.10 to -0.06 m) none of 300
+#   (cip_tamp/scene/clearance.py, every part closed, half or fully open).
 # - Reach: every handle closed and 80 % open has IK solutions (tests/test_families.py).
 name: kitchen_two_right
 description: Two kitchen cabinets on the robot's right, the outer one turned to face it; open both drawers.
 objects:
   - name: cabinet1
-    pose: {x: [0.62, 0.66], y: [-0.12, -0.08], z: [0.30, 0.35], yaw_deg: [-3.0, 3.0]}
+    pose: {x: [0.62, 0.66], y: [-0.10, -0.06], z: [0.30, 0.35], yaw_deg: [-3.0, 3.0]}
     cabinet: &cabinet
       width: 0.30
       height: 0.30
@@ -52,7 +56,7 @@ objects:
         damping: 2.0
         friction: 1.0
   - name: cabinet2
-    pose: {x: [0.58, 0.62], y: [-0.62, -0.58], z: [0.30, 0.35], yaw_deg: [-23.0, -17.0]}
+    pose: {x: [0.58, 0.62], y: [-0.62, -0.58], z: [0.30, 0.35], yaw_deg: [-33.0, -27.0]}
     cabinet:
       <<: *cabinet
       door: {<<: *door, name: door2}
