@@ -15,6 +15,13 @@
 # - Both hinges on the right, so the left cabinet's open door stands in front of the robot's mid-line
 #   and of the right cabinet: an obstacle for the next head (issue #28), which this family measures;
 #   a mirrored hinge is a family of its own (kitchen_mirrored).
+# - The price, kept: cabinet2's door open past 65-85 deg (beta needs 84) is in the Panda's home posture
+#   (x 0.62-0.66, y 0.20-0.24 m). Home stays clear of it at every angle to the 105 deg stop only with
+#   cabinet2 at y >= 0.36 m and x >= 0.66 m, or y >= 0.40 m: 0.56 m or more from cabinet1, its door in
+#   front of neither the mid-line nor cabinet1, which is what this family measures. The executor does
+#   not go home between steps (each head starts where the last retreat ended); it goes home only when no
+#   head plans from there, to recover after a failed grasp, and at the end of the run (which, failing,
+#   does not fail the goal: 10 of 10 scenes composed, cip-tamp bench composition).
 # - Reach: the Panda's IK reaches every handle, closed and 80 % open (tests/test_families.py).
 name: kitchen_side_by_side
 description: Two kitchen cabinets side by side in front of the robot; open both drawers.
