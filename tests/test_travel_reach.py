@@ -12,7 +12,7 @@ from cli_fixtures import own_data_folder, run_cli
 from cip_tamp.scene.conditions import JointFraction
 from cip_tamp.tamp.travel_reach import target_fraction
 
-# The kitchen's cabinet out on the robot's right, turned towards it (a two-cabinet scene's outer one):
+# The kitchen's cabinet out on the robot's right, turned towards it (kitchen_two_right's outer one as it was):
 # the closed door's handle is in reach, the door opened past 0.6 of its travel no longer is.
 FAR_RIGHT = {"x": 0.60, "y": -0.60, "z": 0.32, "yaw_deg": -20.0}
 
@@ -68,8 +68,8 @@ def _with_grasps(name: str):
 @pytest.mark.slow
 @pytest.mark.parametrize("family", ["kitchen_two_right", "kitchen_stacked"])
 def test_a_familys_parts_are_followed_as_far_as_beta_needs_by_the_shipped_skills(panda, family):
-    """A family is a kitchen the arm can work: kitchen_two_right's outer door turned 17-23 deg was
-    followed to 0.6 of its travel only, by no grasp of open_door's 12 (each |tilt| <= 0.4 rad about the bar)."""
+    """A family is a kitchen the arm can work: kitchen_two_right's outer door, turned 17-23 deg, was
+    followed to 0.6 of its travel only by open_door's 12 grasps (each turned <= 0.4 rad about the bar)."""
     from cip_tamp.motion import PlanningScene, load_profile
     from cip_tamp.scene import load_domain
     from cip_tamp.tamp.travel_reach import first_gap
