@@ -92,3 +92,25 @@ def test_a_door_opened_beside_another_blocks_its_pull_and_is_ordered_after_it(pa
     goal = parse_goal("(and (open door1) (open door2) (open door3))")
     assert _names(ordered(doors, state, goal, _action, geometry.blocked)) == ["door3", "door1", "door2"]
     assert scene.joint_positions == closed  # the checks put the scene back as the world is
+
+
+@pytest.mark.slow
+def test_a_drawer_the_executors_ranking_reaches_is_not_counted_blocked(panda):
+    """kitchen_stacked scene 0, door1 open: the executor's ranking reaches open_drawer's grasps 7 and 10
+    (and opened drawer1 with 10), but the step order's check took each grasp's first IK solution alone,
+    where the fingers touch the drawer's front, and counted drawer1 blocked whatever came before it."""
+    import dataclasses
+
+    from cip_tamp.cip.initiation import GraspInitiationSet
+    from cip_tamp.motion import PlanningScene, load_profile
+    from cip_tamp.scene import load_domain
+    from cip_tamp.tamp import SkillLibrary
+    from cip_tamp.tamp.grasp_choice import approach_free
+    from cip_tamp.tamp.travel_reach import planned_positions
+
+    profile = load_profile("default")
+    scene = PlanningScene(panda, load_domain("kitchen_stacked").sample_scene(0), profile.collision)
+    drawer = SkillLibrary.load().get("open_drawer")
+    drawer = dataclasses.replace(drawer, initiation=GraspInitiationSet.from_dict(drawer.initiation_data))
+    scene.sync(planned_positions(scene, [(_door_skill(), "door1")]))
+    assert approach_free(scene, profile, drawer, "drawer1")

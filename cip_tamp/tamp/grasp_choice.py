@@ -18,7 +18,7 @@ from cip_tamp.perception import PerceptionError
 from cip_tamp.robot import IKConfig, NoIKSolution, solve_ik
 from cip_tamp.world import World
 
-FIRST_SOLUTION = ReachConfig(solutions=1, rank=False)  # is a grasp reachable at all: the first IK solution
+BRANCHES = ReachConfig(rank=False)  # a grasp's IK branches, as the executor's ranking tries them
 
 
 class Candidate(NamedTuple):
@@ -70,9 +70,11 @@ def ranked_grasps(world: World, scene: PlanningScene, skill: CIP, part: str,
 def approach_free(scene: PlanningScene, profile: PlannerProfile, skill: CIP, part: str) -> bool:
     """Whether one of the skill's own grasps on ``part``, posed as in ``scene``, has a free grasp
     configuration, a free pre-grasp and a free straight approach: what a head needs near the part (the
-    transit aside). Best grasps first, one IK solution each, until one passes (a ranking of every grasp's
-    several solutions cost 0.6 s a call). A skill without its own grasps counts as free (its grasps are
-    perceived at the step)."""
+    transit aside). Best grasps first, until one passes. A grasp configuration is free as the executor's
+    ranking takes it (:func:`~cip_tamp.cip.reachability.reachable_grasps`: its several IK branches, the
+    handle touched): the first branch alone, the fingers on a drawer's front, counted a drawer the
+    executor then opened blocked whatever came before it (kitchen_stacked scene 0). A skill without its
+    own grasps counts as free (its grasps are perceived at the step)."""
     initiation = skill.initiation
     if initiation is None:
         return True
@@ -82,11 +84,15 @@ def approach_free(scene: PlanningScene, profile: PlannerProfile, skill: CIP, par
     for i in initiation.ranked_by_success(list(range(len(initiation.grasps)))):
         X_WG = initiation.grasps[i].in_world(X_WO)
         try:
-            q = grasp_solutions(scene, X_WG, FIRST_SOLUTION, home)[0].q
-            q_pre = solve_ik(scene.robot, pregrasp_pose(X_WG, profile), q, config=IKConfig(restarts=1))[0].q
-            if scene.is_free(q) and scene.is_free(q_pre):
-                approach_path(scene, q_pre, X_WG, profile, allowed)
-                return True
-        except (NoIKSolution, ApproachBlocked):
+            solutions = grasp_solutions(scene, X_WG, BRANCHES, home)
+        except NoIKSolution:
             continue
+        for q in (s.q for s in solutions if not scene.colliding_pairs(s.q, allowed)):
+            try:
+                q_pre = solve_ik(scene.robot, pregrasp_pose(X_WG, profile), q, config=IKConfig(restarts=1))[0].q
+                if scene.is_free(q_pre):
+                    approach_path(scene, q_pre, X_WG, profile, allowed)
+                    return True
+            except (NoIKSolution, ApproachBlocked):
+                continue
     return False
