@@ -27,7 +27,8 @@ SEEDS = (0, 1, 2)
 
 # Families whose goal the shipped skills reach today (docs/scenes.md's table), with a scene they pass in;
 # kitchen_resized's run is the JSON test's and kitchen_wide's the Ctrl-C test's (one process each).
-# kitchen_mirrored, kitchen_two_right, kitchen_stacked and kitchen_three get one once the skills generalize.
+# kitchen_two_right, kitchen_stacked and kitchen_three compose too (seed 0) but each run costs 20-40 s, so their
+# reach is tested in tests/test_travel_reach.py; kitchen_mirrored gets one once the shipped door skill serves it.
 PASSING_TODAY = {"kitchen_side_by_side": 0}
 
 
