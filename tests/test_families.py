@@ -27,8 +27,9 @@ SEEDS = (0, 1, 2)
 
 # Families whose goal the shipped skills reach today (docs/scenes.md's table), with a scene they pass in;
 # kitchen_resized's run is the JSON test's and kitchen_wide's the Ctrl-C test's (one process each).
-# kitchen_mirrored, kitchen_two_right, kitchen_stacked and kitchen_three get one once the skills generalize.
-PASSING_TODAY = {"kitchen_side_by_side": 0}
+# kitchen_mirrored passes since the shipped open_door reads the part frame (mirrored for a left hinge);
+# kitchen_two_right, kitchen_stacked and kitchen_three get one once the skills generalize.
+PASSING_TODAY = {"kitchen_side_by_side": 0, "kitchen_mirrored": 0}
 
 
 def _cli(*args: str) -> subprocess.CompletedProcess:

@@ -164,8 +164,11 @@ def test_a_saved_skill_records_its_frames_and_an_older_file_keeps_the_base_readi
     spec = load_skill(tmp_path / "door").spec
     assert (spec.observation.frame, spec.observation.dim, spec.action.config.frame) == ("part", 21, "part")
     assert reading_of(spec.observation) == reading
-    shipped = read_spec(Path(__file__).resolve().parents[1] / "skills" / "open_door")
-    assert shipped.observation.frame == "base" and reading_of(shipped.observation) is BASE_READING
+    shipped = Path(__file__).resolve().parents[1] / "skills"
+    door = read_spec(shipped / "open_door").observation  # the shipped door skill: part frame, no joints
+    assert reading_of(door) == ObservationReading("part", observation_names(joints=False)) and door.dim == 21
+    older = read_spec(shipped / "open_drawer")
+    assert older.observation.frame == "base" and reading_of(older.observation) is BASE_READING
 
 
 def test_a_run_from_before_observation_frames_resumes_and_a_part_frame_run_does_not_pass_for_it():

@@ -17,22 +17,8 @@ success:
     at_least: 0.8
     at_most: null
 observation:
-  dim: 35
+  dim: 21
   names:
-  - q0
-  - q1
-  - q2
-  - q3
-  - q4
-  - q5
-  - q6
-  - dq0
-  - dq1
-  - dq2
-  - dq3
-  - dq4
-  - dq5
-  - dq6
   - tcp_x
   - tcp_y
   - tcp_z
@@ -54,6 +40,7 @@ observation:
   - handle_dx
   - handle_dy
   - handle_dz
+  frame: part
 action:
   dim: 13
   names:
@@ -74,9 +61,9 @@ action:
     max_translation: 0.025
     max_rotation: 0.25
     max_stiffness: 300.0
-    min_stiffness: 0.0
-    frame: world
-description: open_door learned with TD3 (cip_bc) on the 'kitchen' domain
+    min_stiffness: 10.0
+    frame: part
+description: open_door learned with TD3 (cip_bc) on the 'kitchen_train_wide' domain
 components:
   policy:
     kind: mlp
@@ -87,7 +74,7 @@ components:
     output: tanh
   environment:
     task: open_door
-    domain: kitchen
+    domain: kitchen_train_wide
     part: door1
     control_hz: 20
     horizon: 100
@@ -97,20 +84,23 @@ components:
     candidates: handle frame, roll x tilt
   training:
     ablation: cip_bc
-    episodes: 50
+    episodes: 60
     seed: 0
-    env_steps: 2854
+    env_steps: 3835
     demonstrations: 40
-    eval_success_rate: 0.9
-    wall_time_s: 302.54
+    n_step: 10
+    short_step: 5
+    deployed_actor: averaged
+    eval_success_rate: 0.8
+    wall_time_s: 208.2
 files:
   policy:
     path: policy.safetensors
-    sha256: 68050c29102f5b06903709d732bb1f1ac2d05364f02f303594cfc6f648215335
+    sha256: dc893b9f4e55ec62597dfee422a81a120d4c6d38792c335ddc34b8db7092712a
     tensors:
       net.0.weight:
       - 256
-      - 35
+      - 21
       net.0.bias:
       - 256
       net.2.weight:
@@ -125,6 +115,6 @@ files:
       - 13
   initiation:
     path: initiation.json
-    sha256: 3fd95a5871a6d7d1ab71b602ca1fd4a3b75ab1328a311272dc79a51315477a4e
+    sha256: a589e94d12c13d764bd487fe14e75055fd8cbee1f22b5c47daa82acfd682dbc1
     tensors: {}
 format: 1
