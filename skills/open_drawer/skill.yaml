@@ -18,22 +18,8 @@ success:
     at_least: 0.8
     at_most: null
 observation:
-  dim: 35
+  dim: 21
   names:
-  - q0
-  - q1
-  - q2
-  - q3
-  - q4
-  - q5
-  - q6
-  - dq0
-  - dq1
-  - dq2
-  - dq3
-  - dq4
-  - dq5
-  - dq6
   - tcp_x
   - tcp_y
   - tcp_z
@@ -55,6 +41,7 @@ observation:
   - handle_dx
   - handle_dy
   - handle_dz
+  frame: part
 action:
   dim: 13
   names:
@@ -75,9 +62,9 @@ action:
     max_translation: 0.025
     max_rotation: 0.25
     max_stiffness: 300.0
-    min_stiffness: 0.0
-    frame: world
-description: open_drawer learned with TD3 (cip_bc) on the 'kitchen' domain
+    min_stiffness: 10.0
+    frame: part
+description: open_drawer learned with TD3 (cip_bc) on the 'kitchen_train_wide' domain
 components:
   policy:
     kind: mlp
@@ -88,7 +75,7 @@ components:
     output: tanh
   environment:
     task: open_drawer
-    domain: kitchen
+    domain: kitchen_train_wide
     part: drawer1
     control_hz: 20
     horizon: 100
@@ -98,20 +85,23 @@ components:
     candidates: handle frame, roll x tilt
   training:
     ablation: cip_bc
-    episodes: 50
+    episodes: 60
     seed: 0
-    env_steps: 1368
+    env_steps: 1645
     demonstrations: 40
+    n_step: 10
+    short_step: 5
+    deployed_actor: averaged
     eval_success_rate: 1.0
-    wall_time_s: 233.1
+    wall_time_s: 103.3
 files:
   policy:
     path: policy.safetensors
-    sha256: 2e8858f71ce12483b95a3b64663778ef7dca94a2bd730b85eada30280fee2e9c
+    sha256: 72dbff56c67e4912b557b7d8e32452d816471a236bd265249664639a71f96b67
     tensors:
       net.0.weight:
       - 256
-      - 35
+      - 21
       net.0.bias:
       - 256
       net.2.weight:
@@ -126,6 +116,6 @@ files:
       - 13
   initiation:
     path: initiation.json
-    sha256: c0f211dacd6accf1156c56977f88f970dbd7049d6bd32c5b945c18f1facfe5e0
+    sha256: 25a1e0c8c96d812eff002ee0a7be1c51298f9cc0290ec5f6f802d7e25b139ead
     tensors: {}
 format: 1
