@@ -20,12 +20,13 @@ import numpy as np
 
 from cip_tamp.cip.grasps import ObjectGrasp
 from cip_tamp.cip.interface import CIP
+from cip_tamp.cip.reachability import ReachConfig
 from cip_tamp.motion import PlanningScene
-from cip_tamp.robot import IKConfig, NoIKSolution, solve_ik
+from cip_tamp.robot import NoIKSolution, solve_ik
 from cip_tamp.scene.conditions import JointFraction, travel_fraction
 
 FRACTION_STEP = 0.25  # at most this far apart (fraction of travel) along the way: the wrist may run out mid-way
-IK = IKConfig(max_iterations=50, restarts=8, solutions=1)  # the grasp ranking's descents (ReachConfig)
+IK = ReachConfig(solutions=1).ik  # the grasp ranking's descents, one solution: reached or not
 
 
 @dataclass(frozen=True)
