@@ -109,3 +109,12 @@ def test_a_run_that_refuses_to_start_stops_the_sweep_in_one_line(tmp_path):
     last = done.stderr.replace("\r", "\n").strip().splitlines()[-1]
     assert last.startswith(f"cip-tamp sweep: error: {run.out}/checkpoint.pt: unreadable checkpoint"), done.stderr
     assert "Traceback" not in done.stderr
+
+
+def test_a_sweep_runs_every_task_and_ablation_of_a_seed_before_the_next_seed(tmp_path):
+    """So a sweep stopped part-way can already be compared across tasks and ablations."""
+    args = SweepArgs(tasks=("door", "slide"), ablations=("cip", "head"), seeds=2, episodes=4, eval_every=2,
+                     eval_episodes=1, checkpoint_every=1, out=str(tmp_path))
+    assert [(a.seed, a.task, a.ablation) for a in plan(args)] == [
+        (0, "door", "cip"), (0, "door", "head"), (0, "slide", "cip"), (0, "slide", "head"),
+        (1, "door", "cip"), (1, "door", "head"), (1, "slide", "cip"), (1, "slide", "head")]

@@ -84,11 +84,14 @@ def finished(folder: Path, episodes: int) -> bool:
 
 def plan(args: SweepArgs) -> list[TrainArgs]:
     """The runs still to do, resuming the started ones; the finished ones are left out. A run on disk
-    is reused only if it was started with these options (refused before anything runs otherwise)."""
+    is reused only if it was started with these options (refused before anything runs otherwise).
+
+    Seed-major order: a sweep stopped part-way has every task × ablation with its first seeds, which
+    can already be plotted and compared, rather than all seeds of the first tasks and nothing else."""
     todo = []
-    for t in args.tasks:
-        for a in args.ablations:
-            for seed in range(args.seeds):
+    for seed in range(args.seeds):
+        for t in args.tasks:
+            for a in args.ablations:
                 run = args.run_args(t, a, seed)
                 folder, done = Path(run.out), finished(Path(run.out), args.episodes)
                 started = (folder / CHECKPOINT).exists()
