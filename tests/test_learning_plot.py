@@ -76,3 +76,21 @@ def test_sweep_passes_its_td3_options_action_frame_and_shaping_to_every_run(tmp_
     assert runs == [(0, 3, 2, "world", True), (1, 3, 2, "world", True)]
     assert SweepArgs().action_frame == TrainArgs().action_frame == "tcp"
     assert SweepArgs().grasp_start_shaping is TrainArgs().grasp_start_shaping is False
+
+
+def test_best_to_date_is_the_running_maximum_of_each_seed_before_the_mean(tmp_path):
+    fake_run(tmp_path / "a0", "door", "cip", 0, [0.6, 0.2, 0.4])
+    fake_run(tmp_path / "a1", "door", "cip", 1, [0.0, 1.0, 0.0])
+    _, mean, _ = summary(load_curves([tmp_path]), "success_rate", best=True)[("door", "cip")]
+    assert mean == pytest.approx([0.3, 0.8, 0.8])
+
+
+def test_the_table_reads_thresholds_off_the_mean_curve_and_counts_seeds(tmp_path, capsys):
+    fake_run(tmp_path / "r" / "door-cip-0", "door", "cip", 0, [0.4, 1.0, 0.8])
+    fake_run(tmp_path / "r" / "door-cip-1", "door", "cip", 1, [0.6, 0.4, 0.6])
+    fake_run(tmp_path / "r" / "door-e2e-0", "door", "e2e", 0, [0.0, 0.1, 0.0])
+    assert main(["plot", str(tmp_path / "r"), "--out", str(tmp_path / "c.png"), "--best-to-date", "--table"]) == 0
+    lines = capsys.readouterr().out.splitlines()
+    assert "| cip | 2 | 30 | 10 | — | 0.70 ± 0.10 | 0.80 ± 0.20 | 0.00 ± 0.00 | 1 of 2 |" in lines
+    assert "| e2e | 1 | 30 | — | — | 0.00 ± 0.00 | 0.10 ± 0.00 | 0.00 ± 0.00 | 0 of 1 |" in lines
+    assert (tmp_path / "c.png").stat().st_size > 1000

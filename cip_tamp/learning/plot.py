@@ -42,10 +42,23 @@ def load_curves(roots: list[Path]) -> Curves:
     return curves
 
 
-def summary(curves: Curves, column: str) -> dict[tuple[str, str], tuple[np.ndarray, np.ndarray, np.ndarray]]:
-    """(task, ablation) → (episodes, mean, standard error) over seeds, at episodes every seed reached."""
+def best_to_date(rows: dict[int, dict[str, float]], column: str) -> dict[int, dict[str, float]]:
+    """One seed's curve with ``column`` replaced by its running maximum (the paper's "best to date": the
+    skill a user would keep is the best evaluated so far, not the last)."""
+    best, out = -np.inf, {}
+    for e in sorted(rows):
+        best = max(best, rows[e][column])
+        out[e] = {**rows[e], column: best}
+    return out
+
+
+def summary(curves: Curves, column: str, best: bool = False) -> dict[tuple[str, str], tuple[np.ndarray, np.ndarray, np.ndarray]]:
+    """(task, ablation) → (episodes, mean, standard error) over seeds, at episodes every seed reached;
+    with ``best`` each seed's curve is its best to date first."""
     out = {}
     for key, seeds in curves.items():
+        if best:
+            seeds = [best_to_date(s, column) for s in seeds]
         episodes = sorted(set.intersection(*(set(s) for s in seeds)))
         values = np.array([[s[e][column] for e in episodes] for s in seeds])
         se = values.std(axis=0, ddof=1) / np.sqrt(len(seeds)) if len(seeds) > 1 else np.zeros(len(episodes))
@@ -53,21 +66,27 @@ def summary(curves: Curves, column: str) -> dict[tuple[str, str], tuple[np.ndarr
     return out
 
 
-def plot_curves(curves: Curves, out: Path) -> Path:
+def plot_curves(curves: Curves, out: Path, best: bool = False) -> Path:
+    """Success (top) and joint-limit violation rate (bottom) per task; with ``best`` the success row shows
+    the best-to-date curves, each with its raw evaluation curve dashed beside it."""
     tasks = [t for t in TASKS if any(k[0] == t for k in curves)]
     fig, axes = plt.subplots(2, len(tasks), figsize=(3.6 * len(tasks), 5.6), squeeze=False, sharex="col")
-    for row, (column, label) in enumerate((("success_rate", "eval success rate"),
+    success_label = "eval success (best to date; raw dashed)" if best else "eval success rate"
+    for row, (column, label) in enumerate((("success_rate", success_label),
                                            ("joint_limit_rate", "joint-limit violation rate"))):
-        stats = summary(curves, column)
+        stats = summary(curves, column, best=best and row == 0)
+        raw = summary(curves, column) if best and row == 0 else {}
         for col, t in enumerate(tasks):
             ax = axes[row][col]
-            for a in ABLATIONS:
+            for i, a in enumerate(ABLATIONS):
                 if (t, a) not in stats:
                     continue
                 x, mean, se = stats[(t, a)]
-                n = len(curves[(t, a)])
-                ax.plot(x, mean, marker="o", ms=3, label=f"{a} (n={n})")
-                ax.fill_between(x, mean - se, mean + se, alpha=0.2)
+                colour = f"C{i}"
+                ax.plot(x, mean, marker="o", ms=3, color=colour, label=f"{a} (n={len(curves[(t, a)])})")
+                ax.fill_between(x, mean - se, mean + se, color=colour, alpha=0.2)
+                if (t, a) in raw:
+                    ax.plot(raw[(t, a)][0], raw[(t, a)][1], ls="--", lw=0.8, color=colour, alpha=0.6)
             ax.set_ylim(-0.05, 1.05)
             ax.grid(alpha=0.3)
             if row == 0:
