@@ -71,9 +71,9 @@ def plot_curves(curves: Curves, out: Path, best: bool = False) -> Path:
     the best-to-date curves, each with its raw evaluation curve dashed beside it."""
     tasks = [t for t in TASKS if any(k[0] == t for k in curves)]
     fig, axes = plt.subplots(2, len(tasks), figsize=(3.6 * len(tasks), 5.6), squeeze=False, sharex="col")
-    success_label = "eval success (best to date; raw dashed)" if best else "eval success rate"
+    success_label = "eval success\n(best to date; raw dashed)" if best else "eval success rate"
     for row, (column, label) in enumerate((("success_rate", success_label),
-                                           ("joint_limit_rate", "joint-limit violation rate"))):
+                                           ("joint_limit_rate", "joint-limit\nviolation rate"))):
         stats = summary(curves, column, best=best and row == 0)
         raw = summary(curves, column) if best and row == 0 else {}
         for col, t in enumerate(tasks):
@@ -83,20 +83,22 @@ def plot_curves(curves: Curves, out: Path, best: bool = False) -> Path:
                     continue
                 x, mean, se = stats[(t, a)]
                 colour = f"C{i}"
-                ax.plot(x, mean, marker="o", ms=3, color=colour, label=f"{a} (n={len(curves[(t, a)])})")
+                ax.plot(x, mean, marker="o", ms=3, color=colour, label=a)
                 ax.fill_between(x, mean - se, mean + se, color=colour, alpha=0.2)
                 if (t, a) in raw:
                     ax.plot(raw[(t, a)][0], raw[(t, a)][1], ls="--", lw=0.8, color=colour, alpha=0.6)
             ax.set_ylim(-0.05, 1.05)
             ax.grid(alpha=0.3)
             if row == 0:
-                ax.set_title(t)
-                ax.legend(fontsize=6, loc="lower right")
+                seeds = sorted({len(curves[k]) for k in curves if k[0] == t})
+                ax.set_title(f"{t} (seeds: {', '.join(map(str, seeds))})")
             if row == 1:
                 ax.set_xlabel("training episodes")
             if col == 0:
                 ax.set_ylabel(label)
-    fig.tight_layout()
+    labels = {label: handle for ax in axes[0] for handle, label in zip(*ax.get_legend_handles_labels())}
+    fig.legend(list(labels.values()), list(labels), loc="lower center", ncol=len(labels), fontsize=8, frameon=False)
+    fig.tight_layout(rect=(0, 0.05, 1, 1))
     out.parent.mkdir(parents=True, exist_ok=True)
     fig.savefig(out, dpi=120)
     plt.close(fig)
