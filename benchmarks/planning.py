@@ -2,8 +2,9 @@
 
 The skills are *symbolic*: the PDDL halves of ``open_door`` and ``open_drawer`` with no policy -- the
 planner needs nothing else, so these figures do not wait for trained skills. ``kitchen_s`` grounds the
-kitchen scene (seed 0) and plans ``(open drawer1)``; ``large_s`` grounds a generated world where door k
-blocks drawers 2k and 2k+1 and plans every drawer open. Medians over repeats after one warm-up call
+kitchen scene (seed 0) and plans ``(open drawer1)``; ``three_cabinets_grounding_s`` grounds
+``kitchen_three`` (seed 0: 6 parts, the door/drawer sweeps of every cabinet; the executor re-grounds after each
+step); ``large_s`` grounds a generated world where door k blocks drawers 2k and 2k+1 and plans every drawer open. Medians over repeats after one warm-up call
 (the first call also imports the engine: ``kitchen_first_s``).
 """
 
@@ -17,6 +18,7 @@ from cip_tamp.cip import Skill, spec_from_dict
 from cip_tamp.scene.domain import load_domain
 from cip_tamp.tamp import (
     ArticulatedObject,
+    ground,
     TaskPlannerProfile,
     WorldSnapshot,
     load_planning_domain,
@@ -72,6 +74,9 @@ def run(quick: bool = False) -> dict:
     def large():
         return plan_task(domain, SKILLS, large_world(), large_goal, profile)
 
+    three = load_domain("kitchen_three")
+    three_view, three_domain = SceneView(three, three.sample_scene(0)), load_planning_domain("kitchen_three")
+    three_s, _ = _median(lambda: ground(three_domain, three_view), repeats)
     first_s, _ = _median(kitchen, 1)
     kitchen_s, kitchen_plan = _median(kitchen, repeats)
     large_s, large_plan = _median(large, repeats)
@@ -80,6 +85,7 @@ def run(quick: bool = False) -> dict:
         "kitchen_grounding_s": kitchen_plan.grounding_s,
         "kitchen_first_s": first_s,
         "kitchen_plan": [str(s) for s in kitchen_plan.steps],
+        "three_cabinets_grounding_s": three_s,
         "large_s": large_s,
         "large_objects": len(large_plan.state.objects),
         "large_plan_steps": len(large_plan.steps),

@@ -74,18 +74,18 @@ def _posed(points_L: Mapping[str, np.ndarray], X_FL: Mapping[str, pin.SE3]) -> n
     return np.concatenate([pts @ X_FL[n].rotation.T + X_FL[n].translation for n, pts in points_L.items()])
 
 
-def _within_reach(moving: tuple[SceneObject, Part], q: Mapping[str, float],
-                  points_L: Mapping[str, np.ndarray], obstacle_W: np.ndarray) -> bool:
-    """Can any pose of the moving part come near the obstacle? Its points keep their distance from the joint
-    origin while it turns (plus the travel, if it slides): a cheap test that skips parts of other objects."""
+def _reach(moving: tuple[SceneObject, Part], q: Mapping[str, float],
+           points_L: Mapping[str, np.ndarray]) -> tuple[np.ndarray, float]:
+    """A ball every pose of the moving part stays inside: its points keep their distance from the joint
+    origin while it turns (plus the travel, if it slides). Returns (centre, radius) in the world."""
     obj, part = moving
     joint = obj.articulation.joint(part.joint)
     poses = obj.link_poses(q)
     X_WJ = poses[joint.parent] * joint.X_PJ
     X_JW = X_WJ.inverse()
-    reach = float(np.max(np.linalg.norm(_posed(points_L, {n: X_JW * poses[n] for n in points_L}), axis=1)))
-    reach += abs(part.open - part.closed) if joint.type == "prismatic" else 0.0
-    return bool(np.any(np.linalg.norm(obstacle_W - X_WJ.translation, axis=1) <= reach + SPACING))
+    radius = float(np.max(np.linalg.norm(_posed(points_L, {n: X_JW * poses[n] for n in points_L}), axis=1)))
+    radius += abs(part.open - part.closed) if joint.type == "prismatic" else 0.0
+    return X_WJ.translation, radius + SPACING
 
 
 def _links(placed: tuple[SceneObject, Part]) -> list[Link]:
@@ -105,9 +105,13 @@ def sweep_stop(moving: tuple[SceneObject, Part], obstacle: tuple[SceneObject, Pa
     q_o = {j.name: positions.get(j.name, 0.0) for j in o_obj.articulation.movable_joints}
     o_links, o_poses = _links(obstacle), o_obj.link_poses(q_o)
     o_points, m_links = surface_points(o_links, o_poses), _links(moving)
+    o_centre = o_points.mean(axis=0)  # a ball holding the obstacle (its shapes are convex: inside their points' ball)
+    o_radius = float(np.max(np.linalg.norm(o_points - o_centre, axis=1))) + SPACING
     m_points_L = {link.name: surface_points([link], {link.name: pin.SE3.Identity()}) for link in m_links}
     start, end = (0.0, 1.0) if opening else (1.0, 0.0)
-    if not _within_reach(moving, q_m, m_points_L, o_points):
+    centre, radius = _reach(moving, q_m, m_points_L)
+    o_points = o_points[np.linalg.norm(o_points - centre, axis=1) <= radius]  # the rest it never meets
+    if not len(o_points):  # a cheap test that skips parts of other objects
         return end
 
     def hits(fraction: float) -> bool:
@@ -116,7 +120,9 @@ def sweep_stop(moving: tuple[SceneObject, Part], obstacle: tuple[SceneObject, Pa
         m_poses = m_obj.link_poses(dict(q_m, **{m_part.joint: at}))
         if inside_any(m_links, m_poses, o_points):
             return True
-        return inside_any(o_links, o_poses, _posed(m_points_L, m_poses))
+        m_points = _posed(m_points_L, m_poses)
+        near = m_points[np.linalg.norm(m_points - o_centre, axis=1) <= o_radius]
+        return bool(len(near)) and inside_any(o_links, o_poses, near)
 
     if hits(start):
         return start
