@@ -73,3 +73,19 @@ def test_an_arm_far_from_the_retreat_end_plans_from_where_it_is(scene, q_grasp):
     elsewhere = np.array(scene.robot.spec.home) + 0.02
     transit = motions.home(elsewhere, seed=0)
     assert np.array_equal(transit.waypoints[0], elsewhere)
+
+
+def test_the_arm_sent_home_parks_beside_a_door_opened_into_its_home_posture():
+    """kitchen_side_by_side: cabinet2's door, opened to where its skill leaves it, swings its handle through
+    the Panda's hand at home. The executor sends the arm home after the last skill (and to recover): it
+    ends at the free configuration nearest home, not with a refused transit that leaves it at the door."""
+    scene = PlanningScene(RobotModel(load_robot_spec("panda")), load_domain("kitchen_side_by_side").sample_scene(0),
+                          joint_positions={"cabinet1": {"door1_hinge": 1.576, "drawer1_slide": 0.215},
+                                           "cabinet2": {"door2_hinge": 1.576, "drawer2_slide": 0.215}})
+    home = np.array(scene.robot.spec.home)
+    assert not scene.is_free(home)
+    motions = ArmMotions(scene, load_profile())
+    transit = motions.home(home + np.array([0.0, -0.3, 0.0, 0.0, 0.0, 0.0, 0.0]), seed=3)  # free: drawn back
+    park = transit.waypoints[-1]
+    assert scene.is_free(park) and 0 < np.max(np.abs(park - home)) <= 0.35
+    assert np.array_equal(chain_module.home_configuration(scene), park)  # where every transit home ends

@@ -12,7 +12,7 @@ from cip_tamp.motion.approach import (
     pregrasp_pose,
     time_path,
 )
-from cip_tamp.motion.chain import ArmMotions, Retreat, plan_clear, plan_home, plan_retreat
+from cip_tamp.motion.chain import ArmMotions, Retreat, home_configuration, plan_clear, plan_home, plan_retreat
 from cip_tamp.motion.errors import (
     ApproachBlocked,
     GoalInCollision,
@@ -52,6 +52,7 @@ __all__ = [
     "available_profiles",
     "disabled_pairs",
     "handle_grasp",
+    "home_configuration",
     "load_profile",
     "plan_clear",
     "plan_head",

@@ -24,6 +24,7 @@ from cip_tamp.motion.profile import PlannerProfile
 from cip_tamp.motion.timing import Trajectory, time_parameterize
 
 HOME_PLAN_SEEDS = 3  # planner seeds tried for a transit home: near an opened door free space is narrow
+PARK_SEED = 0  # one seed for the search around home: every transit home of a scene state ends at the same place
 STITCH_TOLERANCE = 0.05  # rad: the arm this close to a retreat's planned end moves on from that end
 # rad the retreat may turn the hand about the bar it let go of, tried in this order when the straight one
 # is blocked: the bar stays between the open fingers, as in the heads' grasps turned about it
@@ -65,11 +66,23 @@ def plan_retreat(scene: PlanningScene, q_grasp: np.ndarray, profile: PlannerProf
     raise failure
 
 
+def home_configuration(scene: PlanningScene) -> np.ndarray:
+    """Where a transit home ends: home, or if a part stands in it (a neighbouring cabinet's door opened
+    into the hand's home posture) the free configuration nearest it (:meth:`PlanningScene.nearest_free`),
+    the arm parked beside the door -- what a user sending the arm home expects rather than no motion at
+    all. Home itself is returned when nothing free is near: the planner then refuses it with its evidence."""
+    home = np.asarray(scene.robot.spec.home, dtype=float)
+    if scene.is_free(home):
+        return home
+    park = scene.nearest_free(home, PARK_SEED)
+    return home if park is None else park
+
+
 def plan_home(scene: PlanningScene, q_start: np.ndarray, profile: PlannerProfile, seed: int = 0,
               tries: int = HOME_PLAN_SEEDS) -> Trajectory:
-    """A timed transit home, trying ``tries`` planner seeds from ``seed`` (RRT may miss a narrow
-    passage); the last failure is raised."""
-    home = np.asarray(scene.robot.spec.home, dtype=float)
+    """A timed transit to :func:`home_configuration`, trying ``tries`` planner seeds from ``seed`` (RRT
+    may miss a narrow passage); the last failure is raised."""
+    home = home_configuration(scene)
     failure: MotionPlanningError | None = None
     for k in range(tries):
         try:
