@@ -55,3 +55,23 @@ def test_a_retreat_ends_clear_of_the_part_it_let_go_of():
         assert motions.last_retreat is None
     else:
         assert scene.is_free(motions.last_retreat.q_end)
+
+
+def test_a_drawer_retreat_near_the_elbow_limit_turns_about_the_closing_axis():
+    """A drawer pulled out of a low cabinet (``bench motion``'s kitchen_three scene 0, drawer2 at its stop)
+    leaves the elbow 0.33 rad from its limit: backing off with the hand's orientation fixed, or turned
+    about the bar, folds the elbow into the margin at the first centimetre. Pitching the hand about the
+    closing axis (the bar stays between the open fingers) lets the wrist take the motion instead."""
+    scene = PlanningScene(RobotModel(load_robot_spec("panda")), load_domain("kitchen_three").sample_scene(0),
+                          joint_positions={"cabinet2": {"door2_hinge": 1.576, "drawer2_slide": 0.215},
+                                           "cabinet3": {"door3_hinge": 1.576, "drawer3_slide": 0.215}})
+    drawer = frozenset({"cabinet2/drawer2", "cabinet2/drawer2_handle"})
+    q = np.array([0.023, -0.766, -0.008, -2.738, -0.048, 3.243, 0.826])
+    profile = load_profile()
+    assert not scene.colliding_pairs(q, drawer) and q[3] < scene.robot.lower[3] + profile.joint_limit_margin + 0.02
+    motions = ArmMotions(scene, profile)
+    trajectory = motions.retreat(q, drawer, seed=300)
+    q_end = motions.last_retreat.q_end
+    assert scene.is_free(q_end) and np.all(trajectory.waypoints[:, 3] >= min(q[3], -3.0718 + 0.32) - 1e-9)
+    back = scene.robot.forward_kinematics(q).translation - scene.robot.forward_kinematics(q_end).translation
+    assert np.linalg.norm(back) == pytest.approx(profile.approach.retreat_distance, abs=1e-3)

@@ -96,9 +96,10 @@ def _blocked(evidence: PlanningEvidence, t0: float, detail: str, pairs: tuple = 
 
 def cartesian_line(scene: PlanningScene, q0: np.ndarray, X_WG0: pin.SE3, offset_G: np.ndarray,
                     profile: PlannerProfile, allowed: frozenset[str], evidence: PlanningEvidence,
-                    turn_G: float = 0.0) -> np.ndarray:
+                    turn_G: Sequence[float] = (0.0, 0.0, 0.0)) -> np.ndarray:
     """Joint waypoints moving the TCP from ``X_WG0`` by ``offset_G`` (gripper frame) in a straight line,
-    turning it by ``turn_G`` rad about its x axis on the way (what the fingers held lies along x).
+    turning it on the way by the rotation vector ``turn_G`` (gripper frame, rad; about x, the bar the
+    fingers held, or y, the axis they close along, the bar stays between them).
 
     Each IK point is seeded from the last; a jump or a collision (outside ``allowed`` scene links) on
     the densely interpolated joint motion raises :class:`ApproachBlocked`.
@@ -106,9 +107,9 @@ def cartesian_line(scene: PlanningScene, q0: np.ndarray, X_WG0: pin.SE3, offset_
     t0, cfg = time.perf_counter(), profile.approach
     n = max(1, int(np.ceil(np.linalg.norm(offset_G) / cfg.cartesian_step)))
     ik, robot = IKConfig(restarts=1, solutions=1), _inside(scene.robot, profile.joint_limit_margin, q0)
-    waypoints, q = [q0], q0
+    waypoints, q, turn = [q0], q0, np.asarray(turn_G, dtype=float)
     for k in range(1, n + 1):
-        X_WG = X_WG0 * pin.SE3(pin.utils.rpyToMatrix(turn_G * k / n, 0.0, 0.0), offset_G * k / n)
+        X_WG = X_WG0 * pin.SE3(pin.exp3(turn * k / n), offset_G * k / n)
         try:
             q_next = solve_ik(robot, X_WG, q, config=ik)[0].q
         except NoIKSolution:

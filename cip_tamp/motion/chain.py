@@ -26,9 +26,11 @@ from cip_tamp.motion.timing import Trajectory, time_parameterize
 HOME_PLAN_SEEDS = 3  # planner seeds tried for a transit home: near an opened door free space is narrow
 PARK_SEED = 0  # one seed for the search around home: every transit home of a scene state ends at the same place
 STITCH_TOLERANCE = 0.05  # rad: the arm this close to a retreat's planned end moves on from that end
-# rad the retreat may turn the hand about the bar it let go of, tried in this order when the straight one
-# is blocked: the bar stays between the open fingers, as in the heads' grasps turned about it
-RETREAT_TURNS = (0.0, -0.25, 0.25, -0.5, 0.5)
+# Turns (rotation vectors in the gripper frame, rad) a retreat may make while backing off, tried in this
+# order when the straight one is blocked: about x, the bar it let go of (as the heads' grasps turn about
+# it), then about y, the axis the fingers close along -- either way the bar stays between the open fingers
+RETREAT_TURNS = ((0.0, 0.0, 0.0), (-0.25, 0.0, 0.0), (0.25, 0.0, 0.0), (-0.5, 0.0, 0.0), (0.5, 0.0, 0.0),
+                 (0.0, -0.25, 0.0), (0.0, 0.25, 0.0), (0.0, -0.5, 0.0), (0.0, 0.5, 0.0))
 
 
 @dataclass(frozen=True)
@@ -47,8 +49,9 @@ def plan_retreat(scene: PlanningScene, q_grasp: np.ndarray, profile: PlannerProf
     Raises :class:`~cip_tamp.motion.errors.ApproachBlocked` (the straight line's) if no turn of
     :data:`RETREAT_TURNS` works either.
 
-    Why turns: a skill often leaves the wrist near a joint limit (the door's swing turns it there),
-    where backing off with the hand's orientation fixed would drive that joint into the limit margin."""
+    Why turns: a skill often leaves a joint near its limit (the door's swing turns the wrist there, a
+    drawer pulled out of a low cabinet folds the elbow), where backing off with the hand's orientation
+    fixed would drive that joint into the limit margin; pitching the hand lets the wrist take the motion."""
     q_grasp = np.asarray(q_grasp, dtype=float)
     evidence = PlanningEvidence(q_grasp, None, "retreat", "not run", 0.0, seed)
     back = -profile.approach.retreat_distance * approach_axis(profile)
