@@ -19,12 +19,14 @@ one's pre-grasp. They are generated along the executor's path, not a separate on
 
 A query's time is its :class:`ArmMotions` calls (IK, approach line, transit, timing); the grasp ranking is
 the executor's grasp choice and is not counted. A head with no plan still lets the chain go on from its
-ranking configuration, and a failed retreat sends the next head from home (the executor backs off
-compliantly, then plans from there or from home), so one failure does not hide the queries after it.
+ranking configuration, and a failed retreat sends the next head from home, or where the arm parks beside
+a door opened into home (:func:`~cip_tamp.motion.home_configuration`; the executor backs off compliantly,
+then plans from there or from home), so one failure does not hide the queries after it.
 """
 
 # No ``from __future__ import annotations``: ``cip-tamp bench`` loads this file outside sys.modules, where
 # dataclasses cannot resolve string annotations.
+import copy
 import time
 from collections.abc import Callable
 from dataclasses import dataclass, field
@@ -35,7 +37,15 @@ import numpy as np
 from cip_tamp.cip.grasps import ObjectGrasp
 from cip_tamp.cip.interface import CIP
 from cip_tamp.cip.reachability import reachable_grasps
-from cip_tamp.motion import ArmMotions, MotionPlanningError, PlanningScene, Trajectory, load_profile
+from cip_tamp.control.loop import load_control_config
+from cip_tamp.motion import (
+    ArmMotions,
+    MotionPlanningError,
+    PlanningScene,
+    Trajectory,
+    home_configuration,
+    load_profile,
+)
 from cip_tamp.paths import data_dir
 from cip_tamp.robot import IKConfig, NoIKSolution, RobotModel, load_robot_spec, solve_ik
 from cip_tamp.scene import Scene, load_domain
@@ -49,6 +59,7 @@ from cip_tamp.tamp.skill_attempt import executable
 
 MULTI_CABINET = ("kitchen_side_by_side", "kitchen_two_right", "kitchen_stacked", "kitchen_three")
 FOLLOW_STEPS = 12  # IK points along the part's travel while π holds the grasp
+SIGMA2 = load_control_config("panda").safety.sigma2  # rad: σ's restoring torque keeps a joint this far from its limit
 
 
 @dataclass
@@ -64,6 +75,7 @@ class Query:
     detail: str = ""  # the error's message: which check, which pairs
     transit: tuple | None = None  # (q_start, q_goal, part positions, our transit planning s, status)
     followed: bool | None = None  # a retreat: whether the arm followed the part to its stop holding the grasp
+    release: tuple | None = None  # a retreat: (where π let go, the configuration it starts from; part positions)
 
 
 @dataclass
@@ -130,19 +142,25 @@ def _head(chain: Chain, skill: CIP, part: str, q_now: np.ndarray, seed: int,
 
 def _follow(chain: Chain, part: str, grasp: ObjectGrasp, q: np.ndarray, stop: float) -> tuple[np.ndarray, bool]:
     """The arm holding ``grasp`` while the part moves to ``stop`` (seeded IK along the joint), as π
-    leaves it, and whether it followed all the way. Where the grasp leaves the arm's reach (a door's
-    swing turns the wrist to its limit) the arm stays at the last configuration that held it and the
-    part goes on to ``stop``: π's compliant grasp slips there, as the executed runs show."""
+    leaves it, and whether it followed all the way. Where the grasp leaves what the arm can do under
+    control -- a joint past σ2 of its limit (σ's restoring torque holds it out: a door's swing turns the
+    wrist there), or the arm against anything but the part it holds (a neighbouring cabinet's open door,
+    itself) -- the arm stays at the last configuration that held it and the part goes on to ``stop``:
+    π's compliant grasp slips there, as the executed runs show."""
     obj, pt = chain.scene.part(part)
-    ik = IKConfig(restarts=1, solutions=1)
+    ik, held = IKConfig(restarts=1, solutions=1), frozenset({f"{obj.name}/{pt.handle_link}", f"{obj.name}/{pt.link}"})
+    reach = copy.copy(chain.ps.robot)  # IK clips to the box σ lets a held arm into
+    reach.lower, reach.upper = reach.lower + SIGMA2, reach.upper - SIGMA2
     for value in np.linspace(chain.positions[part], stop, FOLLOW_STEPS + 1)[1:]:
         chain.move(part, float(value))
         try:
-            q = solve_ik(chain.ps.robot, grasp.in_world(chain.ps.link_pose(obj.name, pt.handle_link)), q,
-                         config=ik)[0].q
+            q_next = solve_ik(reach, grasp.in_world(chain.ps.link_pose(obj.name, pt.handle_link)), q, config=ik)[0].q
         except NoIKSolution:
+            q_next = None
+        if q_next is None or chain.ps.colliding_pairs(q_next, held):
             chain.move(part, stop)
             return q, False
+        q = q_next
     return q, True
 
 
@@ -173,7 +191,7 @@ def walk(family: str, seed: int, library: SkillLibrary, robot: RobotModel) -> Ch
         chain.move(part, scene.initial_positions().get(part, pt.closed))
     view = SceneView(domain, scene, chain.positions)
     plan = plan_task(load_planning_domain(family), library, view, parse_goal(every_drawer_open(view)))
-    q_now = home = np.asarray(robot.spec.home, dtype=float)
+    q_now = np.asarray(robot.spec.home, dtype=float)
     for k, step in enumerate(plan.steps):
         skill = executable(library.get(step.skill))
         part = step.binding[skill.spec.success.object]
@@ -185,12 +203,13 @@ def walk(family: str, seed: int, library: SkillLibrary, robot: RobotModel) -> Ch
             chain.move(part, stop)
             retreat.failure = "NoGrasp"
             chain.queries.append(retreat)
-            q_now = home
+            q_now = home_configuration(ps)
             continue
         release, retreat.followed = _follow(chain, part, *held, stop)
+        retreat.release = release, dict(chain.positions)
         allowed = frozenset({f"{obj.name}/{pt.handle_link}", f"{obj.name}/{pt.link}"})
         planned = _timed(chain, retreat, partial(chain.motions.retreat, release, allowed, seed + 100 * k))
-        q_now = chain.motions.last_retreat.q_end if planned else home
+        q_now = chain.motions.last_retreat.q_end if planned else home_configuration(ps)
     _timed(chain, Query("home", family, seed, "-"), partial(chain.motions.home, q_now, seed))
     return chain
 

@@ -3,6 +3,7 @@ multi-cabinet part on one scene of two cabinets."""
 
 from __future__ import annotations
 
+import numpy as np
 import pytest
 
 from cip_tamp.cli.bench import load
@@ -35,3 +36,23 @@ def test_motion_benchmark_quick_run():
         assert multi["pybullet_planning_reason"]
     else:
         assert multi["pybullet_planning_queries"] == transits
+
+
+@pytest.mark.slow  # about 10 s: one scene's plan walked, four skills
+def test_the_chains_release_where_the_arm_under_control_could_have_let_go():
+    """kitchen_two_right scene 0: following door1's swing with unconstrained IK put the forearm through
+    cabinet2's open door and joint 2 within 0.04 rad of its limit -- releases π cannot reach under σ
+    (its restoring torque holds a joint σ2 from its limit; the arm does not pass through a door), so the
+    retreats from them measured nothing real. Each release is free of all but the part it held, σ2 in."""
+    chains = load("_motion_chains")
+    robot = chains.RobotModel(chains.load_robot_spec("panda"))
+    chain = chains.walk("kitchen_two_right", 0, chains.SkillLibrary.load(chains.data_dir("skills")), robot)
+    retreats = [q for q in chain.queries if q.kind == "retreat" and q.release is not None]
+    assert len(retreats) == 4
+    for query in retreats:
+        obj, pt = chain.scene.part(query.part)
+        q, positions = query.release
+        for part, value in positions.items():
+            chain.move(part, value)
+        assert not chain.ps.colliding_pairs(q, frozenset({f"{obj.name}/{pt.handle_link}", f"{obj.name}/{pt.link}"}))
+        assert np.all(q >= robot.lower + chains.SIGMA2 - 1e-9) and np.all(q <= robot.upper - chains.SIGMA2 + 1e-9)
