@@ -24,6 +24,7 @@ approach:
   pre_grasp_distance: 0.10   # m the pre-grasp is backed off along the approach axis
   short_pre_grasp_distance: 0.05   # m tried when no pre-grasp that far is reachable (a handle facing away); 0: none
   retreat_distance: 0.10     # m the tail retreats along it after opening
+  short_retreat_distances: [0.05, 0.03]   # m tried in turn when that retreat is blocked (each must clear the handle)
   cartesian_step: 0.01       # m between IK points of the straight approach/retreat
   max_joint_step: 0.2        # rad: a larger jump between two IK points is a discontinuity
   approach_axis: [0.0, 0.0, 1.0]   # in the gripper (TCP) frame: the hand moves along +z to grasp

@@ -75,3 +75,22 @@ def test_a_drawer_retreat_near_the_elbow_limit_turns_about_the_closing_axis():
     assert scene.is_free(q_end) and np.all(trajectory.waypoints[:, 3] >= min(q[3], -3.0718 + 0.32) - 1e-9)
     back = scene.robot.forward_kinematics(q).translation - scene.robot.forward_kinematics(q_end).translation
     assert np.linalg.norm(back) == pytest.approx(profile.approach.retreat_distance, abs=1e-3)
+
+
+def test_a_retreat_the_full_distance_would_drive_into_a_limit_backs_off_as_far_as_it_clears_the_handle():
+    """``bench motion``'s kitchen_three scene 1, door1 released at its stop: every 10 cm line (straight or
+    turned) and the 5 cm straight one run a wrist joint into the limit margin part-way; 3 cm clears
+    the handle. The retreat falls back to the profile's shorter distances, and still ends free."""
+    scene = PlanningScene(RobotModel(load_robot_spec("panda")), load_domain("kitchen_three").sample_scene(1),
+                          joint_positions={"cabinet1": {"door1_hinge": 1.576},
+                                           "cabinet2": {"door2_hinge": 1.576, "drawer2_slide": 0.215},
+                                           "cabinet3": {"door3_hinge": 1.576, "drawer3_slide": 0.215}})
+    q = np.array([-1.607, 0.222, 0.931, -1.663, -2.025, 3.484, 2.539])
+    profile = load_profile()
+    assert not scene.colliding_pairs(q, DOOR) and profile.approach.retreat_distances[0] == 0.10
+    motions = ArmMotions(scene, profile)
+    motions.retreat(q, DOOR, seed=401)
+    q_end = motions.last_retreat.q_end
+    back = scene.robot.forward_kinematics(q).translation - scene.robot.forward_kinematics(q_end).translation
+    assert scene.is_free(q_end) and np.linalg.norm(back) == pytest.approx(min(profile.approach.retreat_distances),
+                                                                          abs=1e-3)

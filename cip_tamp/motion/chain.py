@@ -12,6 +12,7 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass, replace
+from itertools import product
 
 import numpy as np
 import pinocchio as pin
@@ -47,18 +48,20 @@ def plan_retreat(scene: PlanningScene, q_grasp: np.ndarray, profile: PlannerProf
     """The straight retreat from the (opened) grasp; ``allowed_contact`` names scene links the fingers
     may still touch while leaving, but not at its end: the next head or the transit home starts there.
     Raises :class:`~cip_tamp.motion.errors.ApproachBlocked` (the straight line's) if no turn of
-    :data:`RETREAT_TURNS` works either.
+    :data:`RETREAT_TURNS` works at any of the profile's ``retreat_distances`` either.
 
     Why turns: a skill often leaves a joint near its limit (the door's swing turns the wrist there, a
     drawer pulled out of a low cabinet folds the elbow), where backing off with the hand's orientation
-    fixed would drive that joint into the limit margin; pitching the hand lets the wrist take the motion."""
+    fixed would drive that joint into the limit margin; pitching the hand lets the wrist take the motion.
+    Why shorter ones last: the retreat need only clear the handle (its end is checked free, the transit
+    leaves from there); the full distance is the predictable way out, not a requirement."""
     q_grasp = np.asarray(q_grasp, dtype=float)
     evidence = PlanningEvidence(q_grasp, None, "retreat", "not run", 0.0, seed)
-    back = -profile.approach.retreat_distance * approach_axis(profile)
     X_WG, failure = scene.robot.forward_kinematics(q_grasp), None
-    for turn in RETREAT_TURNS:
+    for distance, turn in product(profile.approach.retreat_distances, RETREAT_TURNS):
         try:
-            line = cartesian_line(scene, q_grasp, X_WG, back, profile, allowed_contact, evidence, turn)
+            line = cartesian_line(scene, q_grasp, X_WG, -distance * approach_axis(profile), profile, allowed_contact,
+                                  evidence, turn)
         except ApproachBlocked as err:
             failure = failure or err
             continue

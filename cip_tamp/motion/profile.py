@@ -57,6 +57,10 @@ class ApproachConfig:
     # handle facing away from the arm, e.g. on a door swung wide open, puts it out of reach); 0: none
     short_pre_grasp_distance: float = 0.05
     retreat_distance: float = 0.10
+    # m: shorter back-offs a blocked retreat falls back to, in order (the full one would drive a joint into
+    # the limit margin or the wrist into a neighbouring open door); each must still clear the handle: the
+    # retreat's end is checked free of everything, the hand then leaves by the transit; (): none
+    short_retreat_distances: tuple[float, ...] = (0.05, 0.03)
     cartesian_step: float = 0.01
     max_joint_step: float = 0.2
     approach_axis: tuple[float, float, float] = (0.0, 0.0, 1.0)
@@ -66,12 +70,19 @@ class ApproachConfig:
             require(getattr(self, name) > 0, name, "expected a positive number")
         require(sum(a * a for a in self.approach_axis) > 0.5, "approach_axis", "expected a unit vector")
         require(self.short_pre_grasp_distance >= 0.0, "short_pre_grasp_distance", "expected 0 (none) or a distance")
+        require(all(0.0 < d < self.retreat_distance for d in self.short_retreat_distances), "short_retreat_distances",
+                "expected distances shorter than retreat_distance")
 
     @property
     def pre_grasp_distances(self) -> tuple[float, ...]:
         """The back-offs a head tries, in order: the full one, then the fallback if it is shorter."""
         short = self.short_pre_grasp_distance
         return (self.pre_grasp_distance,) + ((short,) if 0.0 < short < self.pre_grasp_distance else ())
+
+    @property
+    def retreat_distances(self) -> tuple[float, ...]:
+        """The back-offs a retreat tries, in order: the full one, then the fallbacks."""
+        return (self.retreat_distance, *self.short_retreat_distances)
 
 
 @dataclass(frozen=True)
