@@ -14,7 +14,8 @@ one's pre-grasp. They are generated along the executor's path, not a separate on
   release margin): an open door of one cabinet is an obstacle for the next head;
 - π's motion is not planned; the grasp is followed along the part's joint by seeded IK to that stop,
   which gives the release configuration the retreat (:meth:`ArmMotions.retreat`, fingers allowed on the
-  handle and the panel) starts from (where the wrist cannot follow, the grasp slips: :func:`_follow`);
+  handle and the panel) starts from (where the arm under σ cannot follow, π lets go there with the part
+  where the hand left it; the executor's next grasp, from home, takes it on to the stop: :func:`_follow`);
   after the last step the arm is sent home (:meth:`ArmMotions.home`).
 
 A query's time is its :class:`ArmMotions` calls (IK, approach line, transit, timing); the grasp ranking is
@@ -141,24 +142,25 @@ def _head(chain: Chain, skill: CIP, part: str, q_now: np.ndarray, seed: int,
 
 
 def _follow(chain: Chain, part: str, grasp: ObjectGrasp, q: np.ndarray, stop: float) -> tuple[np.ndarray, bool]:
-    """The arm holding ``grasp`` while the part moves to ``stop`` (seeded IK along the joint), as π
+    """The arm holding ``grasp`` while the part moves towards ``stop`` (seeded IK along the joint), as π
     leaves it, and whether it followed all the way. Where the grasp leaves what the arm can do under
     control -- a joint past σ2 of its limit (σ's restoring torque holds it out: a door's swing turns the
     wrist there), or the arm against anything but the part it holds (a neighbouring cabinet's open door,
-    itself) -- the arm stays at the last configuration that held it and the part goes on to ``stop``:
-    π's compliant grasp slips there, as the executed runs show."""
+    itself) -- the arm stays at the last configuration that held it, and so does the part: a held door
+    follows the hand, it does not swing on through it. π lets go there, short of β."""
     obj, pt = chain.scene.part(part)
     ik, held = IKConfig(restarts=1, solutions=1), frozenset({f"{obj.name}/{pt.handle_link}", f"{obj.name}/{pt.link}"})
     reach = copy.copy(chain.ps.robot)  # IK clips to the box σ lets a held arm into
     reach.lower, reach.upper = reach.lower + SIGMA2, reach.upper - SIGMA2
     for value in np.linspace(chain.positions[part], stop, FOLLOW_STEPS + 1)[1:]:
+        last = chain.positions[part]
         chain.move(part, float(value))
         try:
             q_next = solve_ik(reach, grasp.in_world(chain.ps.link_pose(obj.name, pt.handle_link)), q, config=ik)[0].q
         except NoIKSolution:
             q_next = None
         if q_next is None or chain.ps.colliding_pairs(q_next, held):
-            chain.move(part, stop)
+            chain.move(part, last)
             return q, False
         q = q_next
     return q, True
@@ -209,7 +211,8 @@ def walk(family: str, seed: int, library: SkillLibrary, robot: RobotModel) -> Ch
         retreat.release = release, dict(chain.positions)
         allowed = frozenset({f"{obj.name}/{pt.handle_link}", f"{obj.name}/{pt.link}"})
         planned = _timed(chain, retreat, partial(chain.motions.retreat, release, allowed, seed + 100 * k))
-        q_now = chain.motions.last_retreat.q_end if planned else home_configuration(ps)
+        q_now = chain.motions.last_retreat.q_end if planned and retreat.followed else home_configuration(ps)
+        chain.move(part, stop)  # short of β: the executor's next grasp takes it on, from home (not asked here)
     _timed(chain, Query("home", family, seed, "-"), partial(chain.motions.home, q_now, seed))
     return chain
 

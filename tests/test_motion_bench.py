@@ -56,3 +56,24 @@ def test_the_chains_release_where_the_arm_under_control_could_have_let_go():
             chain.move(part, value)
         assert not chain.ps.colliding_pairs(q, frozenset({f"{obj.name}/{pt.handle_link}", f"{obj.name}/{pt.link}"}))
         assert np.all(q >= robot.lower + chains.SIGMA2 - 1e-9) and np.all(q <= robot.upper - chains.SIGMA2 + 1e-9)
+
+
+@pytest.mark.slow  # about 10 s: one scene's plan walked, four skills
+def test_a_slipped_grasp_is_released_where_the_arm_left_the_part():
+    """kitchen_two_right scene 0: both doors' swings leave the arm's reach under σ part-way. The door goes
+    no further than the hand takes it (a held door follows the hand, it is not swung through it), so π
+    lets go with the fingers still round the handle; the retreat starts there. The executor's next
+    grasp then takes the door on to its stop, from home."""
+    chains = load("_motion_chains")
+    robot = chains.RobotModel(chains.load_robot_spec("panda"))
+    chain = chains.walk("kitchen_two_right", 0, chains.SkillLibrary.load(chains.data_dir("skills")), robot)
+    slipped = [q for q in chain.queries if q.kind == "retreat" and q.followed is False]
+    assert len(slipped) == 2 and all(chain.positions[q.part] > 1.5 for q in slipped)  # at their stops after
+    for query in slipped:
+        q, positions = query.release
+        for part, value in positions.items():
+            chain.move(part, value)
+        obj, pt = chain.scene.part(query.part)
+        X_WH = chain.ps.link_pose(obj.name, pt.handle_link)
+        offset = X_WH.actInv(robot.forward_kinematics(q).translation)  # the TCP in the handle's frame, bar along z
+        assert np.linalg.norm(offset[:2]) < 0.005  # on the bar: still held
