@@ -6,7 +6,8 @@ motions: heads past the door it opened a step ago, transits from one cabinet's r
 one's pre-grasp. They are generated along the executor's path, not a separate one:
 
 - the task plan is the families' goal, every drawer open (``benchmarks/composition.py``), solved on the
-  scene as sampled;
+  scene as sampled, its steps in the executor's order (:class:`~cip_tamp.tamp.plan_geometry.PlanGeometry`:
+  a part opened first does not block a later step's grasps where the plan allows);
 - step k's head is :meth:`ArmMotions.head` from the last retreat's end (stitched; home for the first
   step) over the skill's own grasps ranked as the executor ranks them (reachable from home, by success
   rate), each with its ranking IK branch, the next grasp when one has no plan (up to ``max_candidates``);
@@ -54,7 +55,8 @@ from cip_tamp.scene.planning_domain import load_planning_domain
 from cip_tamp.tamp.executor_config import ExecutorConfig
 from cip_tamp.tamp.goals import parse_goal
 from cip_tamp.tamp.library import SkillLibrary
-from cip_tamp.tamp.planner import plan_task
+from cip_tamp.tamp.plan_geometry import PlanGeometry
+from cip_tamp.tamp.planner import PlanStep, plan_task
 from cip_tamp.tamp.scene_view import SceneView
 from cip_tamp.tamp.skill_attempt import executable
 
@@ -95,6 +97,11 @@ class Chain:
         obj, pt = self.scene.part(part)
         self.positions[part] = value
         self.ps.sync({obj.name: {pt.joint: value}})
+
+    def sync(self) -> None:
+        """The planning scene posed as the chain has left the parts (a check may pose it otherwise)."""
+        for part, value in self.positions.items():
+            self.move(part, value)
 
 
 def every_drawer_open(view: SceneView) -> str:
@@ -192,11 +199,19 @@ def walk(family: str, seed: int, library: SkillLibrary, robot: RobotModel) -> Ch
     for part, (_, pt) in scene.parts.items():
         chain.move(part, scene.initial_positions().get(part, pt.closed))
     view = SceneView(domain, scene, chain.positions)
-    plan = plan_task(load_planning_domain(family), library, view, parse_goal(every_drawer_open(view)))
+    goal, runnable = parse_goal(every_drawer_open(view)), {}
+
+    def step_part(step: PlanStep) -> tuple[CIP, str]:
+        if step.skill not in runnable:
+            runnable[step.skill] = executable(library.get(step.skill))
+        skill = runnable[step.skill]
+        return skill, step.binding[skill.spec.success.object]
+
+    plan = plan_task(load_planning_domain(family), library, view, goal)
+    plan = PlanGeometry(ps, profile, step_part, chain.sync).ordered(plan, goal, library)  # the executor's order
     q_now = np.asarray(robot.spec.home, dtype=float)
     for k, step in enumerate(plan.steps):
-        skill = executable(library.get(step.skill))
-        part = step.binding[skill.spec.success.object]
+        skill, part = step_part(step)
         obj, pt = scene.part(part)
         held = _head(chain, skill, part, q_now, seed + 100 * k, config.max_candidates)
         stop = _stop(chain, part, skill)

@@ -77,3 +77,15 @@ def test_a_slipped_grasp_is_released_where_the_arm_left_the_part():
         X_WH = chain.ps.link_pose(obj.name, pt.handle_link)
         offset = X_WH.actInv(robot.forward_kinematics(q).translation)  # the TCP in the handle's frame, bar along z
         assert np.linalg.norm(offset[:2]) < 0.005  # on the bar: still held
+
+
+@pytest.mark.slow  # about 15 s: one scene of three cabinets walked
+def test_the_chains_ask_the_steps_in_the_executors_order():
+    """kitchen_three scene 0: the task planner opens door2 before door1, whose grasps the opened door2
+    then blocks; the executor reorders the steps (PlanGeometry.ordered) so door1 goes first. The motions
+    measured are the ones the executor asks, in its order."""
+    chains = load("_motion_chains")
+    robot = chains.RobotModel(chains.load_robot_spec("panda"))
+    chain = chains.walk("kitchen_three", 0, chains.SkillLibrary.load(chains.data_dir("skills")), robot)
+    heads = [q.part for q in chain.queries if q.kind == "head"]
+    assert heads.index("door1") < heads.index("door2"), heads
