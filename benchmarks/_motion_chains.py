@@ -226,8 +226,8 @@ def walk(family: str, seed: int, library: SkillLibrary, robot: RobotModel) -> Ch
         retreat.release = release, dict(chain.positions)
         allowed = frozenset({f"{obj.name}/{pt.handle_link}", f"{obj.name}/{pt.link}"})
         planned = _timed(chain, retreat, partial(chain.motions.retreat, release, allowed, seed + 100 * k))
-        q_now = chain.motions.last_retreat.q_end if planned and retreat.followed else home_configuration(ps)
         chain.move(part, stop)  # short of β: the executor's next grasp takes it on, from home (not asked here)
+        q_now = chain.motions.last_retreat.q_end if planned and retreat.followed else home_configuration(ps)
     _timed(chain, Query("home", family, seed, "-"), partial(chain.motions.home, q_now, seed))
     return chain
 

@@ -89,3 +89,15 @@ def test_the_chains_ask_the_steps_in_the_executors_order():
     chain = chains.walk("kitchen_three", 0, chains.SkillLibrary.load(chains.data_dir("skills")), robot)
     heads = [q.part for q in chain.queries if q.kind == "head"]
     assert heads.index("door1") < heads.index("door2"), heads
+
+
+@pytest.mark.slow  # about 10 s: one scene's plan walked, four skills
+def test_every_head_of_a_chain_starts_free():
+    """kitchen_side_by_side scene 3: door2's swing leaves the arm's reach; the executor takes it on to its
+    stop and parks beside it. The drawer's head after it was sent from where the arm parked before the
+    door swung on -- through the door: a start in collision, every grasp refused (GoalInCollision first)."""
+    chains = load("_motion_chains")
+    robot = chains.RobotModel(chains.load_robot_spec("panda"))
+    chain = chains.walk("kitchen_side_by_side", 3, chains.SkillLibrary.load(chains.data_dir("skills")), robot)
+    assert [q.failure for q in chain.queries if q.kind == "head" and q.failure] == []
+    assert not any("StartInCollision" in q.detail or "start configuration" in q.detail for q in chain.queries)
