@@ -19,11 +19,13 @@ import numpy as np
 import pinocchio as pin
 
 from cip_tamp.cli.bench import import_failure, load
+from cip_tamp.errors import CipTampError
 from cip_tamp.learning.tasks import open_fraction
 from cip_tamp.motion import (
     ArmMotions,
     MotionPlanningError,
     PlanningScene,
+    disabled_pairs,
     handle_grasp,
     load_profile,
     plan_head,
@@ -143,11 +145,23 @@ def _summary(queries: list) -> dict:
             "failures": failures}
 
 
-def _multi_cabinet(quick: bool, disabled_links) -> dict:
-    """The multi-cabinet head/tail queries (``benchmarks/_motion_chains.py``): per kind and family, the
-    straight lines among the transits, pybullet-planning on the same transits."""
+def _chosen(families: str) -> tuple[str, ...]:
+    """``--families``' multi-cabinet families, refused before any work if one is not one of them."""
+    known = load("_motion_chains").MULTI_CABINET
+    names = tuple(n.strip() for n in families.split(",") if n.strip())
+    for name in names or ("",):
+        if name not in known:
+            raise CipTampError(f"--families: '{name}' is not a multi-cabinet family; known: {', '.join(known)}")
+    return names
+
+
+def _multi_cabinet(quick: bool, disabled_links, families: tuple[str, ...] | None = None) -> dict:
+    """The multi-cabinet head/tail queries (``benchmarks/_motion_chains.py``) of ``families`` (default: all,
+    the first one when ``quick``): per kind and family, the straight lines among the transits,
+    pybullet-planning on the same transits."""
     chains = load("_motion_chains")
-    families = chains.MULTI_CABINET[:1] if quick else chains.MULTI_CABINET
+    if families is None:
+        families = chains.MULTI_CABINET[:1] if quick else chains.MULTI_CABINET
     missing = [f for f in families if not (data_dir("domains") / f).is_dir()]
     if missing:  # the families are domains of their own (docs/scenes.md)
         return {"queries": 0, "reason": f"scene families missing from domains/: {', '.join(missing)}"}
@@ -173,9 +187,15 @@ def _tail(motions: ArmMotions, q_grasp: np.ndarray, handle: str, next_handle: st
                      touchable(next_handle), seed)
 
 
-def run(quick: bool = False) -> dict:
+def run(quick: bool = False, families: str | None = None) -> dict:
+    """The kitchen's queries and the multi-cabinet ones; ``families`` (comma-separated): only the
+    multi-cabinet queries of those families, the kitchen's skipped."""
     profile = load_profile("default")
     robot = RobotModel(load_robot_spec("panda"))
+    if families is not None:
+        chosen = _chosen(families)
+        return {"multi_cabinet": _multi_cabinet(quick, disabled_pairs(robot, profile.collision.self_collision).all,
+                                                chosen)}
     domain = load_domain("kitchen")
     home = np.array(robot.spec.home)
     times, failures, transits, ours, direct, checks = [], {}, [], [], 0, 0

@@ -3,6 +3,10 @@ multi-cabinet part on one scene of two cabinets."""
 
 from __future__ import annotations
 
+import json
+import subprocess
+import sys
+
 import numpy as np
 import pytest
 
@@ -101,3 +105,16 @@ def test_every_head_of_a_chain_starts_free():
     chain = chains.walk("kitchen_side_by_side", 3, chains.SkillLibrary.load(chains.data_dir("skills")), robot)
     assert [q.failure for q in chain.queries if q.kind == "head" and q.failure] == []
     assert not any("StartInCollision" in q.detail or "start configuration" in q.detail for q in chain.queries)
+
+
+@pytest.mark.slow  # 30-90 s (machine load): one kitchen_stacked scene walked, pybullet-planning on its transits
+def test_bench_motion_families_runs_only_those_multi_cabinet_queries():
+    """``cip-tamp bench motion --families a,b``: only those families' chains (the kitchen's queries skipped);
+    a name that is not a multi-cabinet family is refused in one line, exit 2, before any work."""
+    cli = [sys.executable, "-m", "cip_tamp.cli.main", "bench", "motion", "--json", "--quick"]
+    done = subprocess.run([*cli, "--families", "kitchen_stacked"], capture_output=True, text=True, check=False)
+    assert done.returncode == 0, done.stderr
+    figures = json.loads(done.stdout)
+    assert list(figures) == ["multi_cabinet"] and list(figures["multi_cabinet"]["by_family"]) == ["kitchen_stacked"]
+    bad = subprocess.run([*cli, "--families", "kitchen"], capture_output=True, text=True, check=False)
+    assert bad.returncode == 2 and bad.stderr.strip().count("\n") == 0 and "multi-cabinet family" in bad.stderr

@@ -53,7 +53,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--json", action="store_true", help="print one JSON object instead of a table")
     parser.add_argument("--quick", action="store_true", help="smaller workload (a smoke run, noisier figures)")
     parser.add_argument("--scenes", type=positive_int, help="composition: scenes per family (default: 10)")
-    parser.add_argument("--families", help="composition: families, comma-separated (default: all)")
+    parser.add_argument("--families", help="composition, motion: families, comma-separated (default: all; "
+                        "motion: only those multi-cabinet queries)")
 
 
 def _print_table(name: str, figures: dict, indent: str = "") -> None:
