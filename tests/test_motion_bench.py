@@ -42,15 +42,23 @@ def test_motion_benchmark_quick_run():
         assert multi["pybullet_planning_queries"] == transits
 
 
-@pytest.mark.slow  # about 10 s: one scene's plan walked, four skills
-def test_the_chains_release_where_the_arm_under_control_could_have_let_go():
+@pytest.fixture(scope="module")
+def two_right():
+    """kitchen_two_right scene 0 walked (10-35 s with the machine's load: four skills), and where it left the parts."""
+    chains = load("_motion_chains")
+    robot = chains.RobotModel(chains.load_robot_spec("panda"))
+    chain = chains.walk("kitchen_two_right", 0, chains.SkillLibrary.load(chains.data_dir("skills")), robot)
+    return chains, chain, dict(chain.positions)
+
+
+@pytest.mark.slow  # the two_right fixture
+def test_the_chains_release_where_the_arm_under_control_could_have_let_go(two_right):
     """kitchen_two_right scene 0: following door1's swing with unconstrained IK put the forearm through
     cabinet2's open door and joint 2 within 0.04 rad of its limit -- releases π cannot reach under σ
     (its restoring torque holds a joint σ2 from its limit; the arm does not pass through a door), so the
     retreats from them measured nothing real. Each release is free of all but the part it held, σ2 in."""
-    chains = load("_motion_chains")
-    robot = chains.RobotModel(chains.load_robot_spec("panda"))
-    chain = chains.walk("kitchen_two_right", 0, chains.SkillLibrary.load(chains.data_dir("skills")), robot)
+    chains, chain, _ = two_right
+    robot = chain.ps.robot
     retreats = [q for q in chain.queries if q.kind == "retreat" and q.release is not None]
     assert len(retreats) == 4
     for query in retreats:
@@ -62,17 +70,16 @@ def test_the_chains_release_where_the_arm_under_control_could_have_let_go():
         assert np.all(q >= robot.lower + chains.SIGMA2 - 1e-9) and np.all(q <= robot.upper - chains.SIGMA2 + 1e-9)
 
 
-@pytest.mark.slow  # about 10 s: one scene's plan walked, four skills
-def test_a_slipped_grasp_is_released_where_the_arm_left_the_part():
+@pytest.mark.slow  # the two_right fixture
+def test_a_slipped_grasp_is_released_where_the_arm_left_the_part(two_right):
     """kitchen_two_right scene 0: both doors' swings leave the arm's reach under σ part-way. The door goes
     no further than the hand takes it (a held door follows the hand, it is not swung through it), so π
     lets go with the fingers still round the handle; the retreat starts there. The executor's next
     grasp then takes the door on to its stop, from home."""
-    chains = load("_motion_chains")
-    robot = chains.RobotModel(chains.load_robot_spec("panda"))
-    chain = chains.walk("kitchen_two_right", 0, chains.SkillLibrary.load(chains.data_dir("skills")), robot)
+    _, chain, stops = two_right
+    robot = chain.ps.robot
     slipped = [q for q in chain.queries if q.kind == "retreat" and q.followed is False]
-    assert len(slipped) == 2 and all(chain.positions[q.part] > 1.5 for q in slipped)  # at their stops after
+    assert len(slipped) == 2 and all(stops[q.part] > 1.5 for q in slipped)  # at their stops after
     for query in slipped:
         q, positions = query.release
         for part, value in positions.items():
