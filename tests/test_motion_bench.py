@@ -44,7 +44,7 @@ def test_motion_benchmark_quick_run():
 
 @pytest.fixture(scope="module")
 def two_right():
-    """kitchen_two_right scene 0 walked (10-35 s with the machine's load: four skills), and where it left the parts."""
+    """kitchen_two_right scene 0 walked (about 5 s: four skills), and where it left the parts."""
     chains = load("_motion_chains")
     robot = chains.RobotModel(chains.load_robot_spec("panda"))
     chain = chains.walk("kitchen_two_right", 0, chains.SkillLibrary.load(chains.data_dir("skills")), robot)
@@ -90,7 +90,7 @@ def test_a_slipped_grasp_is_released_where_the_arm_left_the_part(two_right):
         assert np.linalg.norm(offset[:2]) < 0.005  # on the bar: still held
 
 
-@pytest.mark.slow  # about 15 s: one scene of three cabinets walked
+@pytest.mark.slow  # about 8 s: one scene of three cabinets walked
 def test_the_chains_ask_the_steps_in_the_executors_order():
     """kitchen_three scene 0: the task planner opens door2 before door1, whose grasps the opened door2
     then blocks; the executor reorders the steps (PlanGeometry.ordered) so door1 goes first. The motions
@@ -102,7 +102,7 @@ def test_the_chains_ask_the_steps_in_the_executors_order():
     assert heads.index("door1") < heads.index("door2"), heads
 
 
-@pytest.mark.slow  # about 10 s: one scene's plan walked, four skills
+@pytest.mark.slow  # about 3 s: one scene's plan walked, four skills
 def test_every_head_of_a_chain_starts_free():
     """kitchen_side_by_side scene 3: door2's swing leaves the arm's reach; the executor takes it on to its
     stop and parks beside it. The drawer's head after it was sent from where the arm parked before the
@@ -114,7 +114,7 @@ def test_every_head_of_a_chain_starts_free():
     assert not any("StartInCollision" in q.detail or "start configuration" in q.detail for q in chain.queries)
 
 
-@pytest.mark.slow  # 30-90 s (machine load): one kitchen_stacked scene walked, pybullet-planning on its transits
+@pytest.mark.slow  # about 20 s: one kitchen_stacked scene walked, pybullet-planning on its transits
 def test_bench_motion_families_runs_only_those_multi_cabinet_queries():
     """``cip-tamp bench motion --families a,b``: only those families' chains (the kitchen's queries skipped);
     a name that is not a multi-cabinet family is refused in one line, exit 2, before any work."""
