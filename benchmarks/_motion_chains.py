@@ -6,7 +6,8 @@ motions: heads past the door it opened a step ago, transits from one cabinet's r
 one's pre-grasp. They are generated along the executor's path, not a separate one:
 
 - the task plan is the families' goal, every drawer open (``benchmarks/composition.py``), solved on the
-  scene as sampled;
+  scene as sampled, its steps in the executor's order (:class:`~cip_tamp.tamp.plan_geometry.PlanGeometry`:
+  a part opened first does not block a later step's grasps where the plan allows);
 - step k's head is :meth:`ArmMotions.head` from the last retreat's end (stitched; home for the first
   step) over the skill's own grasps ranked as the executor ranks them (reachable from home, by success
   rate), each with its ranking IK branch, the next grasp when one has no plan (up to ``max_candidates``);
@@ -14,17 +15,20 @@ one's pre-grasp. They are generated along the executor's path, not a separate on
   release margin): an open door of one cabinet is an obstacle for the next head;
 - π's motion is not planned; the grasp is followed along the part's joint by seeded IK to that stop,
   which gives the release configuration the retreat (:meth:`ArmMotions.retreat`, fingers allowed on the
-  handle and the panel) starts from (where the wrist cannot follow, the grasp slips: :func:`_follow`);
+  handle and the panel) starts from (where the arm under σ cannot follow, π lets go there with the part
+  where the hand left it; the executor's next grasp, from home, takes it on to the stop: :func:`_follow`);
   after the last step the arm is sent home (:meth:`ArmMotions.home`).
 
 A query's time is its :class:`ArmMotions` calls (IK, approach line, transit, timing); the grasp ranking is
 the executor's grasp choice and is not counted. A head with no plan still lets the chain go on from its
-ranking configuration, and a failed retreat sends the next head from home (the executor backs off
-compliantly, then plans from there or from home), so one failure does not hide the queries after it.
+ranking configuration, and a failed retreat sends the next head from home, or where the arm parks beside
+a door opened into home (:func:`~cip_tamp.motion.home_configuration`; the executor backs off compliantly,
+then plans from there or from home), so one failure does not hide the queries after it.
 """
 
 # No ``from __future__ import annotations``: ``cip-tamp bench`` loads this file outside sys.modules, where
 # dataclasses cannot resolve string annotations.
+import copy
 import time
 from collections.abc import Callable
 from dataclasses import dataclass, field
@@ -35,7 +39,15 @@ import numpy as np
 from cip_tamp.cip.grasps import ObjectGrasp
 from cip_tamp.cip.interface import CIP
 from cip_tamp.cip.reachability import reachable_grasps
-from cip_tamp.motion import ArmMotions, MotionPlanningError, PlanningScene, Trajectory, load_profile
+from cip_tamp.control.loop import load_control_config
+from cip_tamp.motion import (
+    ArmMotions,
+    MotionPlanningError,
+    PlanningScene,
+    Trajectory,
+    home_configuration,
+    load_profile,
+)
 from cip_tamp.paths import data_dir
 from cip_tamp.robot import IKConfig, NoIKSolution, RobotModel, load_robot_spec, solve_ik
 from cip_tamp.scene import Scene, load_domain
@@ -43,12 +55,14 @@ from cip_tamp.scene.planning_domain import load_planning_domain
 from cip_tamp.tamp.executor_config import ExecutorConfig
 from cip_tamp.tamp.goals import parse_goal
 from cip_tamp.tamp.library import SkillLibrary
-from cip_tamp.tamp.planner import plan_task
+from cip_tamp.tamp.plan_geometry import PlanGeometry
+from cip_tamp.tamp.planner import PlanStep, plan_task
 from cip_tamp.tamp.scene_view import SceneView
 from cip_tamp.tamp.skill_attempt import executable
 
 MULTI_CABINET = ("kitchen_side_by_side", "kitchen_two_right", "kitchen_stacked", "kitchen_three")
 FOLLOW_STEPS = 12  # IK points along the part's travel while π holds the grasp
+SIGMA2 = load_control_config("panda").safety.sigma2  # rad: σ's restoring torque keeps a joint this far from its limit
 
 
 @dataclass
@@ -64,6 +78,7 @@ class Query:
     detail: str = ""  # the error's message: which check, which pairs
     transit: tuple | None = None  # (q_start, q_goal, part positions, our transit planning s, status)
     followed: bool | None = None  # a retreat: whether the arm followed the part to its stop holding the grasp
+    release: tuple | None = None  # a retreat: (where π let go, the configuration it starts from; part positions)
 
 
 @dataclass
@@ -82,6 +97,11 @@ class Chain:
         obj, pt = self.scene.part(part)
         self.positions[part] = value
         self.ps.sync({obj.name: {pt.joint: value}})
+
+    def sync(self) -> None:
+        """The planning scene posed as the chain has left the parts (a check may pose it otherwise)."""
+        for part, value in self.positions.items():
+            self.move(part, value)
 
 
 def every_drawer_open(view: SceneView) -> str:
@@ -129,20 +149,27 @@ def _head(chain: Chain, skill: CIP, part: str, q_now: np.ndarray, seed: int,
 
 
 def _follow(chain: Chain, part: str, grasp: ObjectGrasp, q: np.ndarray, stop: float) -> tuple[np.ndarray, bool]:
-    """The arm holding ``grasp`` while the part moves to ``stop`` (seeded IK along the joint), as π
-    leaves it, and whether it followed all the way. Where the grasp leaves the arm's reach (a door's
-    swing turns the wrist to its limit) the arm stays at the last configuration that held it and the
-    part goes on to ``stop``: π's compliant grasp slips there, as the executed runs show."""
+    """The arm holding ``grasp`` while the part moves towards ``stop`` (seeded IK along the joint), as π
+    leaves it, and whether it followed all the way. Where the grasp leaves what the arm can do under
+    control -- a joint past σ2 of its limit (σ's restoring torque holds it out: a door's swing turns the
+    wrist there), or the arm against anything but the part it holds (a neighbouring cabinet's open door,
+    itself) -- the arm stays at the last configuration that held it, and so does the part: a held door
+    follows the hand, it does not swing on through it. π lets go there, short of β."""
     obj, pt = chain.scene.part(part)
-    ik = IKConfig(restarts=1, solutions=1)
+    ik, held = IKConfig(restarts=1, solutions=1), frozenset({f"{obj.name}/{pt.handle_link}", f"{obj.name}/{pt.link}"})
+    reach = copy.copy(chain.ps.robot)  # IK clips to the box σ lets a held arm into
+    reach.lower, reach.upper = reach.lower + SIGMA2, reach.upper - SIGMA2
     for value in np.linspace(chain.positions[part], stop, FOLLOW_STEPS + 1)[1:]:
+        last = chain.positions[part]
         chain.move(part, float(value))
         try:
-            q = solve_ik(chain.ps.robot, grasp.in_world(chain.ps.link_pose(obj.name, pt.handle_link)), q,
-                         config=ik)[0].q
+            q_next = solve_ik(reach, grasp.in_world(chain.ps.link_pose(obj.name, pt.handle_link)), q, config=ik)[0].q
         except NoIKSolution:
-            chain.move(part, stop)
+            q_next = None
+        if q_next is None or chain.ps.colliding_pairs(q_next, held):
+            chain.move(part, last)
             return q, False
+        q = q_next
     return q, True
 
 
@@ -172,11 +199,19 @@ def walk(family: str, seed: int, library: SkillLibrary, robot: RobotModel) -> Ch
     for part, (_, pt) in scene.parts.items():
         chain.move(part, scene.initial_positions().get(part, pt.closed))
     view = SceneView(domain, scene, chain.positions)
-    plan = plan_task(load_planning_domain(family), library, view, parse_goal(every_drawer_open(view)))
-    q_now = home = np.asarray(robot.spec.home, dtype=float)
+    goal, runnable = parse_goal(every_drawer_open(view)), {}
+
+    def step_part(step: PlanStep) -> tuple[CIP, str]:
+        if step.skill not in runnable:
+            runnable[step.skill] = executable(library.get(step.skill))
+        skill = runnable[step.skill]
+        return skill, step.binding[skill.spec.success.object]
+
+    plan = plan_task(load_planning_domain(family), library, view, goal)
+    plan = PlanGeometry(ps, profile, step_part, chain.sync).ordered(plan, goal, library)  # the executor's order
+    q_now = np.asarray(robot.spec.home, dtype=float)
     for k, step in enumerate(plan.steps):
-        skill = executable(library.get(step.skill))
-        part = step.binding[skill.spec.success.object]
+        skill, part = step_part(step)
         obj, pt = scene.part(part)
         held = _head(chain, skill, part, q_now, seed + 100 * k, config.max_candidates)
         stop = _stop(chain, part, skill)
@@ -185,12 +220,14 @@ def walk(family: str, seed: int, library: SkillLibrary, robot: RobotModel) -> Ch
             chain.move(part, stop)
             retreat.failure = "NoGrasp"
             chain.queries.append(retreat)
-            q_now = home
+            q_now = home_configuration(ps)
             continue
         release, retreat.followed = _follow(chain, part, *held, stop)
+        retreat.release = release, dict(chain.positions)
         allowed = frozenset({f"{obj.name}/{pt.handle_link}", f"{obj.name}/{pt.link}"})
         planned = _timed(chain, retreat, partial(chain.motions.retreat, release, allowed, seed + 100 * k))
-        q_now = chain.motions.last_retreat.q_end if planned else home
+        chain.move(part, stop)  # short of β: the executor's next grasp takes it on, from home (not asked here)
+        q_now = chain.motions.last_retreat.q_end if planned and retreat.followed else home_configuration(ps)
     _timed(chain, Query("home", family, seed, "-"), partial(chain.motions.home, q_now, seed))
     return chain
 

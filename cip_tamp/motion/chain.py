@@ -12,6 +12,7 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass, replace
+from itertools import product
 
 import numpy as np
 import pinocchio as pin
@@ -24,10 +25,13 @@ from cip_tamp.motion.profile import PlannerProfile
 from cip_tamp.motion.timing import Trajectory, time_parameterize
 
 HOME_PLAN_SEEDS = 3  # planner seeds tried for a transit home: near an opened door free space is narrow
+PARK_SEED = 0  # one seed for the search around home: every transit home of a scene state ends at the same place
 STITCH_TOLERANCE = 0.05  # rad: the arm this close to a retreat's planned end moves on from that end
-# rad the retreat may turn the hand about the bar it let go of, tried in this order when the straight one
-# is blocked: the bar stays between the open fingers, as in the heads' grasps turned about it
-RETREAT_TURNS = (0.0, -0.25, 0.25, -0.5, 0.5)
+# Turns (rotation vectors in the gripper frame, rad) a retreat may make while backing off, tried in this
+# order when the straight one is blocked: about x, the bar it let go of (as the heads' grasps turn about
+# it), then about y, the axis the fingers close along -- either way the bar stays between the open fingers
+RETREAT_TURNS = ((0.0, 0.0, 0.0), (-0.25, 0.0, 0.0), (0.25, 0.0, 0.0), (-0.5, 0.0, 0.0), (0.5, 0.0, 0.0),
+                 (0.0, -0.25, 0.0), (0.0, 0.25, 0.0), (0.0, -0.5, 0.0), (0.0, 0.5, 0.0))
 
 
 @dataclass(frozen=True)
@@ -44,17 +48,20 @@ def plan_retreat(scene: PlanningScene, q_grasp: np.ndarray, profile: PlannerProf
     """The straight retreat from the (opened) grasp; ``allowed_contact`` names scene links the fingers
     may still touch while leaving, but not at its end: the next head or the transit home starts there.
     Raises :class:`~cip_tamp.motion.errors.ApproachBlocked` (the straight line's) if no turn of
-    :data:`RETREAT_TURNS` works either.
+    :data:`RETREAT_TURNS` works at any of the profile's ``retreat_distances`` either.
 
-    Why turns: a skill often leaves the wrist near a joint limit (the door's swing turns it there),
-    where backing off with the hand's orientation fixed would drive that joint into the limit margin."""
+    Why turns: a skill often leaves a joint near its limit (the door's swing turns the wrist there, a
+    drawer pulled out of a low cabinet folds the elbow), where backing off with the hand's orientation
+    fixed would drive that joint into the limit margin; pitching the hand lets the wrist take the motion.
+    Why shorter ones last: the retreat need only clear the handle (its end is checked free, the transit
+    leaves from there); the full distance is the predictable way out, not a requirement."""
     q_grasp = np.asarray(q_grasp, dtype=float)
     evidence = PlanningEvidence(q_grasp, None, "retreat", "not run", 0.0, seed)
-    back = -profile.approach.retreat_distance * approach_axis(profile)
     X_WG, failure = scene.robot.forward_kinematics(q_grasp), None
-    for turn in RETREAT_TURNS:
+    for distance, turn in product(profile.approach.retreat_distances, RETREAT_TURNS):
         try:
-            line = cartesian_line(scene, q_grasp, X_WG, back, profile, allowed_contact, evidence, turn)
+            line = cartesian_line(scene, q_grasp, X_WG, -distance * approach_axis(profile), profile, allowed_contact,
+                                  evidence, turn)
         except ApproachBlocked as err:
             failure = failure or err
             continue
@@ -65,11 +72,23 @@ def plan_retreat(scene: PlanningScene, q_grasp: np.ndarray, profile: PlannerProf
     raise failure
 
 
+def home_configuration(scene: PlanningScene) -> np.ndarray:
+    """Where a transit home ends: home, or if a part stands in it (a neighbouring cabinet's door opened
+    into the hand's home posture) the free configuration nearest it (:meth:`PlanningScene.nearest_free`),
+    the arm parked beside the door -- what a user sending the arm home expects rather than no motion at
+    all. Home itself is returned when nothing free is near: the planner then refuses it with its evidence."""
+    home = np.asarray(scene.robot.spec.home, dtype=float)
+    if scene.is_free(home):
+        return home
+    park = scene.nearest_free(home, PARK_SEED)
+    return home if park is None else park
+
+
 def plan_home(scene: PlanningScene, q_start: np.ndarray, profile: PlannerProfile, seed: int = 0,
               tries: int = HOME_PLAN_SEEDS) -> Trajectory:
-    """A timed transit home, trying ``tries`` planner seeds from ``seed`` (RRT may miss a narrow
-    passage); the last failure is raised."""
-    home = np.asarray(scene.robot.spec.home, dtype=float)
+    """A timed transit to :func:`home_configuration`, trying ``tries`` planner seeds from ``seed`` (RRT
+    may miss a narrow passage); the last failure is raised."""
+    home = home_configuration(scene)
     failure: MotionPlanningError | None = None
     for k in range(tries):
         try:
