@@ -18,9 +18,9 @@ from cip_tamp.cip import Skill, spec_from_dict
 from cip_tamp.scene.domain import load_domain
 from cip_tamp.tamp import (
     ArticulatedObject,
-    ground,
     TaskPlannerProfile,
     WorldSnapshot,
+    ground,
     load_planning_domain,
     parse_goal,
     plan_task,
