@@ -83,6 +83,31 @@ def test_the_grasps_a_skill_trains_from_are_reachable_where_the_executor_ranks_t
     assert not starts & {r.index for r in reachable_grasps(ps, grasps, X_WH).reachable}  # the handle touched
 
 
+@pytest.mark.slow
+@pytest.mark.parametrize("seed", [9, 14])
+def test_close_doors_candidates_reach_a_door_swung_wide_away_from_the_arm(panda, seed):
+    """kitchen_open seeds 9 and 14 (door at 99-100 deg, the cabinet far right): every level, pitched and
+    from-above grasp fails (grasp IK, the hand in the door, a pre-grasp out of reach), so close_door's
+    definition meets the bar from below too (pitch -0.9); one of its candidates is a training start there
+    and has a head from home on the start's IK branch, as the executor plans it."""
+    from cip_tamp.learning.tasks import resolve_task
+    from cip_tamp.motion.approach import plan_head
+
+    scene = load_domain("kitchen_open").sample_scene(seed)
+    cabinet, door = scene.part("door1")
+    q = {door.joint: scene.initial_positions()["door1"], "drawer1_slide": 0.0}  # after close_drawer
+    ps = PlanningScene(panda, scene, joint_positions={"cabinet1": q})
+    X_WH = cabinet.link_poses(q)[door.handle_link]
+    pitches, profile = resolve_task("", "kitchen", "close_door").grasp_pitches, PlannerProfile()
+    allowed = frozenset({f"cabinet1/{door.handle_link}"})
+    arms = len(object_grasps(cabinet.articulation.link(door.handle_link), pitches))
+    starts = [s for s in (start_grasp(ps, profile, X_WH, allowed, False, i, pitches) for i in range(arms)) if s]
+    assert starts, f"no training start among close_door's {arms} candidates (pitches {pitches})"
+    start = starts[0]
+    head = plan_head(ps, np.asarray(panda.spec.home, dtype=float), start.X_WG, profile, allowed, q_grasp=start.q)
+    assert head.X_WG.isApprox(start.X_WG, 1e-9)
+
+
 def test_ucb_finds_the_best_arm_of_a_synthetic_bandit():
     rng = np.random.default_rng(0)
     p = np.array([0.2, 0.45, 0.8, 0.55, 0.3])

@@ -56,7 +56,11 @@ close_door:
   # 1.57: from straight above, along the bar. Wide open (95-105 deg, the cabinet turned up to 10 deg
   # more) the handle's face looks away from the arm: of 20 kitchen scenes at 105 deg, 11 have a training
   # start among pitches 0 and 0.3, 18 with 1.57 added (1.5: 17; at 100 deg 15 and 18; -0.3 adds none).
-  grasp_pitches: [0.0, 0.3, 1.57]
+  # -0.9: from below, 52 deg up. kitchen_open seeds 9 and 14 (door at 99-100 deg, the cabinet far right)
+  # have no head to any other grasp across the bar (tilts -1.5..1.5 x pitches -3..3: grasp IK, the joint-
+  # limit margin, the hand in the door, or a pre-grasp out of reach from above); this one has (-0.8 too,
+  # in seed 14 only). Appended last: a skill's candidate list is its initiation data's index.
+  grasp_pitches: [0.0, 0.3, 1.57, -0.9]
   demos: 10
   # over the whole `open` band it meets (open_door leaves it there; kitchen_open starts at 0.85-1.0)
   setup: {door1: [0.8, 1.0]}
