@@ -39,7 +39,6 @@ FAMILIES: dict[str, str] = {
     "kitchen_two_right": _TWO,
     "kitchen_stacked": _TWO,
     "kitchen_three": "(and (open drawer1) (open drawer2) (open drawer3))",
-    "kitchen_open_varied": "(closed door1)",
 }
 
 

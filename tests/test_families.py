@@ -22,7 +22,6 @@ from cip_tamp.tamp.library import SkillLibrary
 
 FAMILIES = load_benchmark("composition").FAMILIES
 NEW = [name for name in FAMILIES if name != "kitchen"]
-OPENING = [name for name, goal in FAMILIES.items() if "(open " in goal]  # the others start open and close
 SEEDS = (0, 1, 2)
 
 
@@ -71,7 +70,7 @@ def _steps(name: str) -> list[str]:
     return [str(s) for s in plan_in_reset_scene(name, parse_goal(FAMILIES[name]), SkillLibrary.load(), 0).steps]
 
 
-@pytest.mark.parametrize("name", OPENING)
+@pytest.mark.parametrize("name", FAMILIES)
 def test_the_planner_opens_every_drawer_of_a_family_after_its_own_door(name):
     cabinets = len(load_domain(name).objects)
     steps = _steps(name)
@@ -80,27 +79,6 @@ def test_the_planner_opens_every_drawer_of_a_family_after_its_own_door(name):
                                    + [f"open_drawer drawer{k}" for k in range(1, cabinets + 1)]), steps
     for k in range(1, cabinets + 1):
         assert steps.index(f"open_door door{k}") < steps.index(f"open_drawer drawer{k}"), steps
-
-
-def _fraction(part, q: float) -> float:
-    return (q - part.closed) / (part.open - part.closed)
-
-
-def test_the_open_family_closes_the_drawer_then_the_door_starting_open_on_either_hinge():
-    """kitchen_open_varied: the closing skills over the variation -- both hinge sides among a few seeds, the
-    door and drawer inside their open ranges (scene.yaml), the plan the drawer first (it is in the door's way)."""
-    from cip_tamp.scene.part_frame import part_frame
-
-    assert FAMILIES["kitchen_open_varied"] == "(closed door1)"
-    assert _steps("kitchen_open_varied") == ["close_drawer drawer1 door1", "close_door door1"]
-    domain, sides = load_domain("kitchen_open_varied"), set()
-    for seed in range(6):
-        scene = domain.sample_scene(seed)
-        obj, door = scene.part("door1")
-        sides.add(part_frame(obj, door).handedness)
-        fractions = {name: _fraction(scene.part(name)[1], q) for name, q in scene.initial_positions().items()}
-        assert 0.8 <= fractions["door1"] <= 0.9 and 0.85 <= fractions["drawer1"] <= 1.0, (seed, fractions)
-    assert sides == {-1, 1}
 
 
 @pytest.mark.slow

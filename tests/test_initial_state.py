@@ -173,3 +173,30 @@ def test_a_door_started_inside_its_catch_angle_is_pulled_shut(tmp_path):
         assert door.opening(world.object_joint_state("door1")[0]) == pytest.approx(0.02)
         world.step_physics(int(REST_S * world.config.physics_hz))
         assert door.opening(world.object_joint_state("door1")[0]) == pytest.approx(0.0, abs=1e-3)
+
+
+def _fraction(part, q: float) -> float:
+    return (q - part.closed) / (part.open - part.closed)
+
+
+def test_the_varied_open_kitchen_starts_open_on_either_hinge_and_closes_the_drawer_first():
+    """``domains/kitchen_open_varied``: kitchen_train_wide's cabinet (either hinge, wide placement) starting
+    open -- both hinge sides among a few seeds, door and drawer inside their open ranges, no clash, and the
+    plan the drawer first (it sticks out into the door's way)."""
+    from cip_tamp.cli.goal_args import plan_in_reset_scene
+    from cip_tamp.scene.clearance import clashes
+    from cip_tamp.scene.part_frame import part_frame
+    from cip_tamp.tamp.goals import parse_goal
+    from cip_tamp.tamp.library import SkillLibrary
+
+    plan = plan_in_reset_scene("kitchen_open_varied", parse_goal("(closed door1)"), SkillLibrary.load(), 0)
+    assert [str(s) for s in plan.steps] == ["close_drawer drawer1 door1", "close_door door1"]
+    domain, sides = load_domain("kitchen_open_varied"), set()
+    for seed in range(6):
+        scene = domain.sample_scene(seed)
+        obj, door = scene.part("door1")
+        sides.add(part_frame(obj, door).handedness)
+        fractions = {name: _fraction(scene.part(name)[1], q) for name, q in scene.initial_positions().items()}
+        assert 0.8 <= fractions["door1"] <= 0.9 and 0.85 <= fractions["drawer1"] <= 1.0, (seed, fractions)
+        assert clashes(scene) == [], seed
+    assert sides == {-1, 1}

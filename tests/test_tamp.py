@@ -52,10 +52,11 @@ def steps(plan) -> list[str]:
 
 
 def test_every_domain_loads():
-    families = ["kitchen_mirrored", "kitchen_open_varied", "kitchen_resized", "kitchen_side_by_side", "kitchen_stacked",
-                "kitchen_three", "kitchen_two_right", "kitchen_wide"]  # the composition families (tests/test_families.py)
+    families = ["kitchen_mirrored", "kitchen_resized", "kitchen_side_by_side", "kitchen_stacked", "kitchen_three",
+                "kitchen_two_right", "kitchen_wide"]  # the composition families (tests/test_families.py)
     training = ["kitchen_left", "kitchen_train", "kitchen_train_wide"]  # the part frame's (docs/learning.md)
-    assert available_planning_domains() == sorted(["door", "drawer", "kitchen", "kitchen_open", "lever", "slide",
+    closing = ["kitchen_open", "kitchen_open_varied"]  # start open (docs/skills.md, "Measured")
+    assert available_planning_domains() == sorted(["door", "drawer", "kitchen", *closing, "lever", "slide",
                                                    *families, *training])
     for name in available_planning_domains():
         domain = load_planning_domain(name)
