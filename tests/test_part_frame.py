@@ -165,10 +165,10 @@ def test_a_saved_skill_records_its_frames_and_an_older_file_keeps_the_base_readi
     assert (spec.observation.frame, spec.observation.dim, spec.action.config.frame) == ("part", 21, "part")
     assert reading_of(spec.observation) == reading
     shipped = Path(__file__).resolve().parents[1] / "skills"
-    for name in ("open_door", "open_drawer"):  # the shipped opening skills: part frame, no joints
+    for name in ("open_door", "open_drawer", "close_door", "close_drawer"):  # the kitchen's: part frame, no joints
         seen = read_spec(shipped / name).observation
         assert reading_of(seen) == ObservationReading("part", observation_names(joints=False)) and seen.dim == 21
-    older = read_spec(shipped / "close_drawer")
+    older = read_spec(shipped / "paper" / "open_drawer")
     assert older.observation.frame == "base" and reading_of(older.observation) is BASE_READING
 
 

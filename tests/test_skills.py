@@ -64,15 +64,13 @@ SHIPPED = sorted((Path(__file__).parents[1] / "skills").glob("**/skill.yaml"))
 @pytest.mark.parametrize("path", SHIPPED, ids=lambda p: p.parent.name if p.parent.parent.name == "skills"
                          else f"{p.parent.parent.name}/{p.parent.name}")
 def test_a_shipped_skill_says_how_its_actions_are_read(path):
-    """The kitchen opening skills are read in the part frame (one skill for both hinge sides), the closing
-    ones in the hand's axes, both with the floor of 10; the paper's older skills in world axes, no floor.
-    Each file says so itself rather than by the absence of a reading, and loads with its hashes intact."""
+    """The kitchen skills, opening and closing, are read in the part frame (one skill for both hinge sides)
+    with the floor of 10; the paper's older skills in world axes, no floor. Each file says so itself rather
+    than by the absence of a reading, and loads with its hashes intact."""
     assert "config" in yaml.safe_load(path.read_text())["action"], "reading left to the default"
     config = load_skill(path.parent).spec.action.config
     kitchen = path.parent.parent.name == "skills"
-    if path.parent.name.startswith("close_"):
-        assert (config.frame, config.min_stiffness) == ("tcp", 10.0)
-    elif kitchen and path.parent.name in ("open_door", "open_drawer"):
+    if kitchen:
         assert (config.frame, config.min_stiffness) == ("part", 10.0)
     else:
         assert config == ActionConfig(frame="world", min_stiffness=0.0)

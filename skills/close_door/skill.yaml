@@ -18,22 +18,8 @@ success:
     at_least: null
     at_most: 0.05
 observation:
-  dim: 35
+  dim: 21
   names:
-  - q0
-  - q1
-  - q2
-  - q3
-  - q4
-  - q5
-  - q6
-  - dq0
-  - dq1
-  - dq2
-  - dq3
-  - dq4
-  - dq5
-  - dq6
   - tcp_x
   - tcp_y
   - tcp_z
@@ -55,6 +41,7 @@ observation:
   - handle_dx
   - handle_dy
   - handle_dz
+  frame: part
 action:
   dim: 13
   names:
@@ -76,8 +63,8 @@ action:
     max_rotation: 0.25
     max_stiffness: 300.0
     min_stiffness: 10.0
-    frame: tcp
-description: close_door learned with TD3 (cip_bc) on the 'kitchen' domain
+    frame: part
+description: close_door learned with TD3 (cip_bc) on the 'kitchen_train_wide' domain
 components:
   policy:
     kind: mlp
@@ -88,7 +75,7 @@ components:
     output: tanh
   environment:
     task: close_door
-    domain: kitchen
+    domain: kitchen_train_wide
     part: door1
     control_hz: 20
     horizon: 100
@@ -98,23 +85,23 @@ components:
     candidates: handle frame, roll x tilt
   training:
     ablation: cip_bc
-    episodes: 50
+    episodes: 60
     seed: 0
-    env_steps: 2677
-    demonstrations: 10
+    env_steps: 3222
+    demonstrations: 40
     n_step: 10
     short_step: 5
     deployed_actor: averaged
     eval_success_rate: 1.0
-    wall_time_s: 375.88
+    wall_time_s: 1089.17
 files:
   policy:
     path: policy.safetensors
-    sha256: f66c0b891494fef08d45c528bfef3517d7c6b5759d61cb00ddf28b63ed048b9b
+    sha256: 076eb6f0e44bfac392cb3e271d8d66071e1b328b5a9edfcd2a4de6d8bcc82490
     tensors:
       net.0.weight:
       - 256
-      - 35
+      - 21
       net.0.bias:
       - 256
       net.2.weight:
@@ -129,6 +116,6 @@ files:
       - 13
   initiation:
     path: initiation.json
-    sha256: 3e004bc1bd50ca59e640e0e4aff6838ec527246980ee6722db06b8696b13fccd
+    sha256: 5f104d3cd7601c4d3e8d4d4d04bd60a9bc25504fd7caf006139f1e36909fc7cb
     tensors: {}
 format: 1

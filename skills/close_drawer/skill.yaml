@@ -20,22 +20,8 @@ success:
     at_least: null
     at_most: 0.05
 observation:
-  dim: 35
+  dim: 21
   names:
-  - q0
-  - q1
-  - q2
-  - q3
-  - q4
-  - q5
-  - q6
-  - dq0
-  - dq1
-  - dq2
-  - dq3
-  - dq4
-  - dq5
-  - dq6
   - tcp_x
   - tcp_y
   - tcp_z
@@ -57,6 +43,7 @@ observation:
   - handle_dx
   - handle_dy
   - handle_dz
+  frame: part
 action:
   dim: 13
   names:
@@ -78,8 +65,8 @@ action:
     max_rotation: 0.25
     max_stiffness: 300.0
     min_stiffness: 10.0
-    frame: tcp
-description: close_drawer learned with TD3 (cip_bc) on the 'kitchen' domain
+    frame: part
+description: close_drawer learned with TD3 (cip_bc) on the 'kitchen_train_wide' domain
 components:
   policy:
     kind: mlp
@@ -90,7 +77,7 @@ components:
     output: tanh
   environment:
     task: close_drawer
-    domain: kitchen
+    domain: kitchen_train_wide
     part: drawer1
     control_hz: 20
     horizon: 100
@@ -100,23 +87,23 @@ components:
     candidates: handle frame, roll x tilt
   training:
     ablation: cip_bc
-    episodes: 50
+    episodes: 60
     seed: 0
-    env_steps: 1410
-    demonstrations: 10
+    env_steps: 1745
+    demonstrations: 40
     n_step: 10
     short_step: 5
     deployed_actor: averaged
     eval_success_rate: 1.0
-    wall_time_s: 171.29
+    wall_time_s: 499.71
 files:
   policy:
     path: policy.safetensors
-    sha256: 53fd0ea8bafc755425c920a1805818b3649aeb895ecc668903e4d403ce5844de
+    sha256: 4d925dde765c8e1108b89ec42b15cd31748980673b12f2e15a3b67dbe81239f7
     tensors:
       net.0.weight:
       - 256
-      - 35
+      - 21
       net.0.bias:
       - 256
       net.2.weight:
@@ -131,6 +118,6 @@ files:
       - 13
   initiation:
     path: initiation.json
-    sha256: c0357c06086f37c9c059c687f94d52019097896a06324950549908c3d69053dc
+    sha256: 47c0f1f95885b0e509c8a054058e4d7e2c255c56d91ee314730222d1a24c3f39
     tensors: {}
 format: 1
