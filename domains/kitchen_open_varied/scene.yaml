@@ -10,9 +10,9 @@
 # turned up to 20 deg further here, more would be out of reach and the family would measure reach instead
 # of the skills. 0.8 is
 # the `open` band's lower edge.
-# Not in `bench composition`: with a left hinge and the cabinet nearer or turned, 7 of the first 20 scenes
-# have no head to the open drawer's handle for any grasp of close_drawer's (IK inside the joint-limit
-# margin), old and part-frame skill alike, and each such scene costs 2-5 minutes of tries.
+# Not in `bench composition`: mostly with a left hinge and the cabinet nearer or turned, 7 of the first
+# 20 scenes (the hand's-axes close_drawer; 8 with the part-frame one) have no head to the open drawer's
+# handle for any of its grasps (IK inside the joint-limit margin), and such a scene costs 2-5 minutes.
 extends: kitchen_train_wide
 name: kitchen_open_varied
 description: The kitchen cabinet, either hinge, placed +-10 cm and +-20 deg, door and drawer starting open.
