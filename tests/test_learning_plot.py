@@ -24,11 +24,12 @@ def fake_run(folder: Path, task: str, ablation: str, seed: int, success: list[fl
     folder.mkdir(parents=True)
     (folder / "run.json").write_text(json.dumps({"task": task, "ablation": ablation, "seed": seed}))
     with open(folder / "metrics.csv", "w", newline="") as f:
-        w = csv.DictWriter(f, fieldnames=["episode", "success_rate", "joint_limit_rate", "interventions", "wall_time"])
+        w = csv.DictWriter(f, fieldnames=["episode", "env_steps", "success_rate", "joint_limit_rate", "interventions",
+                                           "wall_time"])
         w.writeheader()
         for i, s in enumerate(success):
-            w.writerow({"episode": 10 * (i + 1), "success_rate": s, "joint_limit_rate": 0.0, "interventions": 1.0,
-                        "wall_time": 1.0})
+            w.writerow({"episode": 10 * (i + 1), "env_steps": 100 * (i + 1), "success_rate": s, "joint_limit_rate": 0.0,
+                        "interventions": 1.0, "wall_time": 2.0 * (i + 1)})
 
 
 def test_summary_is_mean_and_standard_error_over_seeds(tmp_path):
@@ -93,4 +94,5 @@ def test_the_table_reads_thresholds_off_the_mean_curve_and_counts_seeds(tmp_path
     lines = capsys.readouterr().out.splitlines()
     assert "| cip | 2 | 30 | 10 | — | 0.70 ± 0.10 | 0.80 ± 0.20 | 0.00 ± 0.00 | 1 of 2 |" in lines
     assert "| e2e | 1 | 30 | — | — | 0.00 ± 0.00 | 0.10 ± 0.00 | 0.00 ± 0.00 | 0 of 1 |" in lines
+    assert "| door | cip | 2 | 6 | 300 | 50.0 |" in lines  # what a run cost: wall, env steps, their ratio
     assert (tmp_path / "c.png").stat().st_size > 1000

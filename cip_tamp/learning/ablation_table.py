@@ -47,14 +47,35 @@ def task_rows(curves: Curves, task: str) -> list[tuple[str, ...]]:
     return rows
 
 
+COST_HEADER = ("task", "ablation", "runs", "wall s (mean)", "env steps (mean)", "env steps / s")
+
+
+def cost_rows(curves: Curves) -> list[tuple[str, ...]]:
+    """Per task × ablation, what a run cost at its last evaluation: wall time, env steps, and their ratio
+    (each training step carries a TD3 update; the evaluations between run in the same wall time)."""
+    rows = []
+    for t in TASKS:
+        for a in ABLATIONS:
+            if (t, a) not in curves:
+                continue
+            last = [s[max(s)] for s in curves[(t, a)]]
+            wall, steps = np.mean([r["wall_time"] for r in last]), np.mean([r["env_steps"] for r in last])
+            rows.append((t, a, str(len(last)), f"{wall:.0f}", f"{steps:.0f}", f"{steps / wall:.1f}"))
+    return rows
+
+
+def _table(header: tuple[str, ...], rows: list[tuple[str, ...]]) -> list[str]:
+    return ["| " + " | ".join(header) + " |", "|" + "---|" * len(header), *("| " + " | ".join(r) + " |" for r in rows)]
+
+
 def markdown_tables(curves: Curves) -> str:
-    """A Markdown table per task (mean ± standard error over seeds at the last evaluation every seed reached)."""
+    """A Markdown table per task (mean ± standard error over seeds at the last evaluation every seed reached),
+    then one of what the runs cost."""
     out = []
     for t in TASKS:
         rows = task_rows(curves, t)
         if not rows:
             continue
-        out += [f"### {t}", "", "| " + " | ".join(HEADER) + " |", "|" + "---|" * len(HEADER)]
-        out += ["| " + " | ".join(r) + " |" for r in rows]
-        out.append("")
+        out += [f"### {t}", "", *_table(HEADER, rows), ""]
+    out += ["### cost per run", "", *_table(COST_HEADER, cost_rows(curves)), ""]
     return "\n".join(out)
