@@ -97,8 +97,9 @@ def plot_curves(curves: Curves, out: Path, best: bool = False) -> Path:
             if col == 0:
                 ax.set_ylabel(label)
     labels = {label: handle for ax in axes[0] for handle, label in zip(*ax.get_legend_handles_labels())}
-    fig.legend(list(labels.values()), list(labels), loc="lower center", ncol=len(labels), fontsize=8, frameon=False)
-    fig.tight_layout(rect=(0, 0.05, 1, 1))
+    columns = max(1, min(len(labels), 4 * len(tasks)))  # about four entries fit under one task's column
+    fig.legend(list(labels.values()), list(labels), loc="lower center", ncol=columns, fontsize=8, frameon=False)
+    fig.tight_layout(rect=(0, 0.045 * -(-len(labels) // columns) + 0.01, 1, 1))
     out.parent.mkdir(parents=True, exist_ok=True)
     fig.savefig(out, dpi=120)
     plt.close(fig)
