@@ -109,15 +109,31 @@ def run_policy(phase: PolicyPhase, policy: Policy) -> tuple[PolicyStep, int]:
             return result, steps
 
 
-def follow_through(phase: PolicyPhase, policy: Policy, until: JointFraction, max_steps: int) -> int:
-    """After β, π acts on until the part's fraction of travel passes ``until`` (β tightened by a margin)
-    or ``max_steps`` pass (B still ends it should the part fall back out of β and fail a test); returns
-    the steps taken. Why: releasing the handle and backing off can move the part back, and a part stopped
-    right at β then no longer satisfies the effect π had just made true."""
-    for steps in range(max_steps):
-        if until(phase.fraction()):
-            return steps
+class FollowThrough(NamedTuple):
+    steps: int
+    q_deepest: np.ndarray  # the arm where the part was furthest into ``until``
+    turned_back: bool  # the part ended more than the slack short of that
+
+
+def follow_through(phase: PolicyPhase, policy: Policy, until: JointFraction, max_steps: int,
+                   slack: float = 0.01) -> FollowThrough:
+    """After β, π acts on until the part's fraction of travel passes ``until`` (β tightened by a margin),
+    ``max_steps`` pass, or π takes the part back out of ``until`` by more than ``slack`` from the deepest
+    it got (B still ends it should the part fall back out of β and fail a test).
+    Why: releasing the handle and backing off can move the part back, and a part stopped right at β then
+    no longer satisfies the effect π had just made true. Why the turn-back stop: past β, π acts where its
+    training episodes never went (they end at β); the shipped open_door, run on, turned a door it held
+    back from 0.83 to 0.62 of its travel (kitchen_two_right seed 8)."""
+    deepest, q_deepest = until.depth(phase.fraction()), phase.loop.world.arm_state()[0]
+    steps = 0
+    while steps < max_steps:
+        depth = until.depth(phase.fraction())
+        if depth >= 0.0 or depth < deepest - slack:
+            break
         result = phase.step(policy(phase.observe()))
+        steps += 1
+        if until.depth(phase.fraction()) > deepest:
+            deepest, q_deepest = until.depth(phase.fraction()), phase.loop.world.arm_state()[0]
         if result.verdict.done and not result.verdict.success:
-            return steps + 1
-    return max_steps
+            break
+    return FollowThrough(steps, q_deepest, until.depth(phase.fraction()) < deepest - slack)

@@ -33,6 +33,12 @@ class JointFraction:
         low = self.at_least is None or fraction >= self.at_least
         return low and (self.at_most is None or fraction <= self.at_most)
 
+    def depth(self, fraction: float) -> float:
+        """How far ``fraction`` lies inside the band: the distance to its nearest bound, negative outside.
+        Why: "further into β" must mean the same for an opening, a closing and a band skill."""
+        low = float("inf") if self.at_least is None else fraction - self.at_least
+        return min(low, float("inf") if self.at_most is None else self.at_most - fraction)
+
     def tightened(self, margin: float) -> JointFraction:
         """The band moved inwards by ``margin`` at each bound it has (kept within [0, 1]); a band too narrow
         for that becomes its middle. Why: a part stopped right at a bound falls back out when released."""

@@ -21,6 +21,9 @@ class ExecutorConfig:
     # follow_through_steps: releasing and backing off moved kitchen parts back by up to 0.08.
     release_margin: float = 0.06
     follow_through_steps: int = 15
+    # ... and stops early once π takes the part back by this much from the furthest it got past β (π acts
+    # there out of its training; the shipped open_door turned door2 back below β: kitchen_two_right seed 8)
+    turn_back_slack: float = 0.01
     motion_profile: str = "default"
 
     def __post_init__(self) -> None:
@@ -30,3 +33,4 @@ class ExecutorConfig:
         require(self.close_steps >= 1, "close_steps", "expected at least 1")
         require(self.release_margin >= 0.0, "release_margin", "expected a non-negative fraction of travel")
         require(self.follow_through_steps >= 0, "follow_through_steps", "expected 0 or more")
+        require(self.turn_back_slack >= 0.0, "turn_back_slack", "expected a non-negative fraction of travel")

@@ -14,6 +14,7 @@ from cip_tamp.cip.runner import PolicyPhase, follow_through, run_policy
 from cip_tamp.control import ControlLoop, FailureConfig
 from cip_tamp.errors import CipTampError
 from cip_tamp.tamp.executor_config import ExecutorConfig
+from cip_tamp.tamp.release_hold import return_to
 from cip_tamp.tamp.report import Attempt, Failure, Phase
 
 
@@ -31,7 +32,8 @@ def executable(skill: CIP) -> CIP:
 
 def grasp_and_run(loop: ControlLoop, skill: CIP, part: str, config: ExecutorConfig, attempt: Attempt) -> None:
     """Close Γ, check the handle is held, run π (past β by the release margin: letting go moves a part
-    back a little); ``attempt`` records the phase reached, why it stopped and how far the part opened."""
+    back a little; should π turn the part back, the part is returned to where it was deepest, still held);
+    ``attempt`` records the phase reached, why it stopped and how far the part opened."""
     attempt.phase = Phase.GRASP
     loop.world.activity.phase = Phase.GRASP.value  # a recording's caption
     for _ in range(config.close_steps):
@@ -46,7 +48,10 @@ def grasp_and_run(loop: ControlLoop, skill: CIP, part: str, config: ExecutorConf
         result, attempt.policy_steps = run_policy(phase, skill.policy)
         attempt.success = result.verdict.success
         if attempt.success:
-            attempt.policy_steps += follow_through(phase, skill.policy, beta.tightened(config.release_margin),
-                                                   config.follow_through_steps)
+            followed = follow_through(phase, skill.policy, beta.tightened(config.release_margin),
+                                      config.follow_through_steps, config.turn_back_slack)
+            attempt.policy_steps += followed.steps
+            if followed.turned_back:
+                return_to(loop, followed.q_deepest)
         attempt.reason, attempt.detail = result.verdict.reason, result.verdict.detail
         attempt.opened_fraction = phase.fraction()
