@@ -85,12 +85,17 @@ def open_gripper(loop: ControlLoop, seconds: float = 0.3) -> ExecutionReport:
     return execute(loop, Hold(loop.world.arm_state()[0]), "open", settle=seconds)
 
 
-def back_off(loop: ControlLoop, axis: np.ndarray, distance: float = 0.12, steps: int = 12) -> None:
+def back_off(loop: ControlLoop, axis: np.ndarray, distance: float = 0.12, steps: int = 12) -> ExecutionReport:
     """Move the open hand back along its approach ``axis`` (TCP frame) under the impedance controller:
-    soft, so it slides off whatever it leans on, where a planned (stiff) retreat was refused."""
+    soft, so it slides off whatever it leans on, where a planned (stiff) retreat was refused. Reported as
+    a retreat (it is the tail's way out; no joint plan, so no tracking error) with what it touched."""
     axis = np.asarray(axis, dtype=float)
+    loop.world.activity.phase = "retreat"
     X_WT0 = loop.world.proprioception().X_WT
     kp, kr = np.full(3, 150.0), np.full(3, 50.0)
+    touches: set[Touch] = set()
     for k in range(1, steps + 1):
         X_WD = X_WT0 * pin.SE3(np.eye(3), -distance * k / steps * axis / np.linalg.norm(axis))
         loop.step(encode_action(loop.world.proprioception().X_WT, X_WD, kp, kr, -1.0, loop.config.action))
+        touches |= {(c.robot_link, c.object, c.link) for c in loop.world.contacts()}
+    return ExecutionReport("retreat", steps / loop.world.config.control_hz, 0.0, 0.0, frozenset(touches))

@@ -30,7 +30,6 @@ from cip_tamp.motion import (
     PlanningScene,
     approach_axis,
     load_profile,
-    plan_clear,
 )
 from cip_tamp.pddl import Formula, Not, ground_formula
 from cip_tamp.scene.planning_domain import PlanningDomain
@@ -38,6 +37,7 @@ from cip_tamp.tamp.contacts import unexpected_touches
 from cip_tamp.tamp.executor_config import ExecutorConfig
 from cip_tamp.tamp.grasp_choice import ranked_grasps
 from cip_tamp.tamp.grounding import GroundedState, ground, holds
+from cip_tamp.tamp.leaving import back_off_distance, free_arm, touching
 from cip_tamp.tamp.library import SkillLibrary
 from cip_tamp.tamp.plan_geometry import PlanGeometry
 from cip_tamp.tamp.planner import Plan, PlanningError, PlanStep, plan_task
@@ -142,9 +142,10 @@ class Executor:
         self._sync()
         try:
             retreat = self.motions.retreat(self.world.arm_state()[0], allowed, seed)
-        except MotionPlanningError:
-            # No planned way out (e.g. the hand rests against the door it opened): back off compliantly.
-            back_off(self.loop, approach_axis(self.profile))
+        except MotionPlanningError:  # no planned way out: back off compliantly, as far as is clear
+            distance = back_off_distance(self.planning_scene, self.world.arm_state()[0], self.profile, allowed, seed)
+            if distance > 0.0:
+                self._record([back_off(self.loop, approach_axis(self.profile), distance)])
             return
         self._record([execute(self.loop, retreat, "retreat")])
 
@@ -234,16 +235,8 @@ class Executor:
         if not self._away_from_home():
             return True
         if self.motions.last_retreat is None:
-            self._sync()
-            recover = plan_clear(self.planning_scene, self.world.arm_state()[0], seed)
-            if recover is not None:  # walking towards home instead dragged an opened door shut
-                self._record([execute(self.loop, recover, "recover", settle=0.1)])
-            self._sync()  # the move off the door may have nudged it
-            try:
-                self._record([execute(self.loop, self.motions.retreat(self.world.arm_state()[0], seed=seed),
-                                      "retreat")])
-            except MotionPlanningError:  # the hand has backed off already: a transit home will do
-                pass
+            self._released |= touching(self.world)  # left touching by the skill's own phases: left now
+            self._record(free_arm(self.loop, self.planning_scene, self.motions, seed))
         try:
             transit = self.motions.home(self.world.arm_state()[0], seed)
         except MotionPlanningError:
