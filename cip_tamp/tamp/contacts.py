@@ -5,9 +5,11 @@ composition``'s ``runs_with_unexpected_contacts`` -- must count exactly the cont
 an arm contact outside an approach or a policy phase. Γ closing, π and Γ opening ("open") are the skill's
 contact with its part (the grasp and policy phases); an approach may touch the handle it goes for. After
 the release the hand leaves the part it held (the retreat, or a recovery where no retreat was planned):
-touching *that* part then is the skill letting go; touching anything else is not. A transit touches
-nothing. Before this rule only transits counted, so a wrist that stayed on an opened door while the
-hand retreated from the drawer behind it went unreported (kitchen scene 0).
+touching *that* part then is the skill letting go; touching anything else is not -- except, in a recovery,
+what the arm already touched when it began (left there by π, e.g. a wrist on a door pushed to its stop:
+:func:`~cip_tamp.tamp.leaving.touching`). A transit touches nothing. Before this rule only transits
+counted, so a wrist that stayed on an opened door while the hand retreated from the drawer behind it went
+unreported (kitchen scene 0).
 """
 
 from __future__ import annotations
