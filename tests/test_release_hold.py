@@ -7,22 +7,17 @@ while the gripper still held it; releasing and retreating moved it by 0.00. Thes
 
 from __future__ import annotations
 
-import dataclasses
-import importlib.util
-from pathlib import Path
-
 import numpy as np
 import pytest
+from test_step_retry import _scripted_drawer
 
-from cip_tamp.cip.scripted import HandleFollower, ScriptedSkill
-from cip_tamp.cip.spec import PddlAction
+from cip_tamp.cip.scripted import HandleFollower
 from cip_tamp.scene.conditions import JointFraction, travel_fraction
 from cip_tamp.tamp import SkillLibrary, parse_goal
 from cip_tamp.tamp.executor import ExecutorConfig
 from cip_tamp.tamp.session import RunRequest, execute_goal
 from cip_tamp.world import World
 
-ROOT = Path(__file__).resolve().parents[1]
 TURN = 0.84  # where the scripted π turns back: past β (0.8), short of β + the release margin (0.86)
 
 
@@ -47,22 +42,12 @@ class TurningBack(HandleFollower):
         return super().__call__(observation)
 
 
-def _scripted_drawer_skill(policy: HandleFollower) -> ScriptedSkill:
-    spec = importlib.util.spec_from_file_location("scripted_skill", ROOT / "examples" / "scripted_skill.py")
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    drawer = module.scripted_open_drawer()
-    pddl = PddlAction(parameters={"o": "drawer"}, precondition=("(not (open ?o))",), add=("(open ?o)",),
-                      delete=("(closed ?o)",))  # the drawer domain has no doors to be open first
-    return ScriptedSkill(dataclasses.replace(drawer.spec, name="pull_drawer_turning", pddl=pddl), policy)
-
-
 @pytest.mark.slow
 def test_a_policy_turning_the_part_back_past_beta_is_stopped_and_the_part_held_where_it_got_furthest():
     config = ExecutorConfig(max_grasps=1, max_replans=0)
     request = RunRequest("drawer", "(open drawer1)", parse_goal("(open drawer1)"), config=config)
     policy = TurningBack(TURN)
-    report = execute_goal(request, library=SkillLibrary([_scripted_drawer_skill(policy)]))
+    report = execute_goal(request, library=SkillLibrary([_scripted_drawer(policy)]))
     (step,) = report.steps
     (attempt,) = step.attempts
     assert report.success and step.effects_hold, step.detail

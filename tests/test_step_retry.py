@@ -52,7 +52,9 @@ def _scripted_drawer(policy: HandleFollower) -> ScriptedSkill:
 def test_a_part_that_fell_back_out_of_beta_is_retried_with_the_next_grasp_not_replanned():
     library = SkillLibrary([_scripted_drawer(DraggedBackOnce(beta=0.8))])
     request = RunRequest("drawer", "(open drawer1)", parse_goal("(open drawer1)"),
-                         config=ExecutorConfig(max_replans=0))
+                         config=ExecutorConfig(max_replans=0, turn_back_slack=1.0))
+    # turn_back_slack 1: no turn-back stop, so the dragged-back part is let go below β
+    # (with it, the hand returns the part into β before letting go: tests/test_release_hold.py)
     report = execute_goal(request, library=library)
     assert report.success, report.failure
     (step,) = report.steps
