@@ -17,7 +17,7 @@ from cip_tamp.motion.coal_checker import CoalChecker
 from cip_tamp.motion.collision import CollisionChecker, Obstacle
 from cip_tamp.motion.fcl_checker import FclChecker
 from cip_tamp.motion.profile import CollisionConfig
-from cip_tamp.motion.resolution import lever_arms
+from cip_tamp.motion.resolution import lever_arms, motion_steps
 from cip_tamp.motion.robot_geometry import RobotHull, robot_hulls
 from cip_tamp.motion.self_collision import DisabledPairs, disabled_pairs
 from cip_tamp.robot import RobotModel
@@ -100,15 +100,29 @@ class PlanningScene:
     def nearest_free(self, q: np.ndarray, seed: int, radii: tuple[float, ...] = (0.02, 0.05, 0.1, 0.2, 0.35),
                      samples: int = 64) -> np.ndarray | None:
         """A free configuration near ``q`` (within the joint limits), sampled ever wider and the nearest
-        (max-norm) of the first radius that has one; None if none within the last radius. A start-state
-        'jiggle': the least motion that gives a planner a start from a configuration in contact."""
+        (max-norm) of the first radius that has one whose straight joint line from ``q`` touches nothing
+        ``q`` does not already touch (:meth:`leaves_cleanly`); None if none within the last radius. A
+        start-state 'jiggle': the least motion that gives a planner a start from a configuration in contact.
+        Why the line checked: the arm moves along it, and a jiggle of 0.2 rad swept a hand resting on the
+        door it opened into a neighbouring cabinet's open door (kitchen_three)."""
         rng = np.random.default_rng(seed)
+        touching = frozenset(self.checker.colliding_pairs(q))
         for radius in radii:
             nearby = np.clip(q + rng.uniform(-radius, radius, (samples, len(q))), self.robot.lower, self.robot.upper)
-            nearest = next((c for c in nearby[np.argsort(np.max(np.abs(nearby - q), axis=1))] if self.is_free(c)), None)
+            nearest = next((c for c in nearby[np.argsort(np.max(np.abs(nearby - q), axis=1))]
+                            if self.is_free(c) and self.leaves_cleanly(q, c, touching)), None)
             if nearest is not None:
                 return nearest
         return None
+
+    def leaves_cleanly(self, q0: np.ndarray, q1: np.ndarray, touching: frozenset[tuple[str, str]]) -> bool:
+        """Whether every configuration on the straight joint line ``q0`` → ``q1`` collides in no pair but
+        ``touching`` (those of ``q0``: contacts the motion leaves, not new ones)."""
+        steps = motion_steps(q0, q1, self.lever_arms, self.config.max_motion_between_checks)
+        states = q0 + (np.arange(1, steps + 1) / steps)[:, None] * (np.asarray(q1) - q0)
+        if not self.checker.any_in_collision(states):
+            return True
+        return all(set(self.checker.colliding_pairs(state)) <= touching for state in states)
 
     def colliding_pairs(self, q: np.ndarray, allowed: frozenset[str] = frozenset()) -> list[tuple[str, str]]:
         """Colliding pairs at ``q`` except robot contacts with the ``allowed`` scene links (``object/link``)."""

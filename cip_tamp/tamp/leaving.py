@@ -5,8 +5,7 @@ backs off compliantly along its approach axis -- and that motion was checked aga
 kitchen_three (seed 1) it drove the forearm into the door of the neighbouring cabinet opened before.
 Here the back-off goes as far as a line at the arm's true joint limits (the compliant controller is not
 held to the planner's margin) touches nothing but the part let go of, and not at all if no such line
-exists; what is left is freed by a move to the nearest free configuration
-(:func:`~cip_tamp.motion.plan_clear`).
+exists; what is left is freed by the checked jiggle (:func:`~cip_tamp.motion.plan_clear`).
 """
 
 from __future__ import annotations
@@ -53,9 +52,9 @@ def touching(world: World) -> frozenset[str]:
 
 
 def free_arm(loop: ControlLoop, scene: PlanningScene, motions: ArmMotions, seed: int) -> list[ExecutionReport]:
-    """The arm freed where no retreat was planned (after a back-off, or none): the move to the nearest
-    free configuration off what it touches (walking towards home instead dragged an opened door shut),
-    then a retreat if one can be planned from there. The planning scene is synced before each plan."""
+    """The arm freed where no retreat was planned (after a back-off, or none): the checked jiggle off
+    what it touches (walking towards home instead dragged an opened door shut), then a retreat if one
+    can be planned from there. The planning scene is synced before each plan."""
     reports = []
     _sync(scene, loop.world)
     recover = plan_clear(scene, loop.world.arm_state()[0], seed)
