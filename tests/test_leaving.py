@@ -73,3 +73,23 @@ def test_a_recovery_leaving_what_the_skill_left_the_arm_touching_reports_no_cont
         executor._go_home()  # the arm is freed first; whether home is then planned in time is not the point
         assert np.max(np.abs(world.arm_state()[0] - ARM_AGAINST_THE_OPEN_DOOR)) > 0.02  # it was moved off
         assert executor._touches == []
+
+
+# kitchen_two_right seed 1, recorded where the arm was to be freed after opening door1 (no retreat could be
+# planned: the forearm was against the outer cabinet's open door2): a finger on door1. The move to the
+# nearest free configuration, unchecked, swept the wrist into door2.
+TWO_RIGHT_ARM = [0.91914, -1.30991, -1.18281, -1.81139, 0.06678, 1.50838, -0.49054]
+TWO_RIGHT_JOINTS = {"cabinet1": {"door1_hinge": 1.64277}, "cabinet2": {"door2_hinge": 1.58038, "drawer2_slide": 0.23288}}
+
+
+def test_the_arm_freed_off_a_door_does_not_sweep_into_the_neighbouring_open_door():
+    with World.from_domain("kitchen_two_right", seed=1) as world:
+        for name, joints in TWO_RIGHT_JOINTS.items():
+            for joint, value in joints.items():
+                world.objects[name].set_joint(joint, value)
+        world.set_arm_positions(np.array(TWO_RIGHT_ARM), 0.08)
+        executor = Executor(world, SkillLibrary(), load_planning_domain("kitchen_two_right"), seed=1)
+        executor._released = frozenset({"cabinet1/door1", "cabinet1/door1_handle"})
+        executor._go_home(301)  # the arm is freed first; whether home is then planned in time is not the point
+        assert np.max(np.abs(world.arm_state()[0] - TWO_RIGHT_ARM)) > 0.02  # it was moved off
+        assert executor._touches == []
