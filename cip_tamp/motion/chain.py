@@ -80,7 +80,7 @@ def home_configuration(scene: PlanningScene) -> np.ndarray:
     home = np.asarray(scene.robot.spec.home, dtype=float)
     if scene.is_free(home):
         return home
-    park = scene.nearest_free(home, PARK_SEED)
+    park = scene.nearest_free(home, PARK_SEED, moved_along=False)  # planned to, not moved straight to
     return home if park is None else park
 
 

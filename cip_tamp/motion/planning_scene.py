@@ -98,19 +98,20 @@ class PlanningScene:
         return not self.checker.in_collision(q)
 
     def nearest_free(self, q: np.ndarray, seed: int, radii: tuple[float, ...] = (0.02, 0.05, 0.1, 0.2, 0.35),
-                     samples: int = 64) -> np.ndarray | None:
+                     samples: int = 64, moved_along: bool = True) -> np.ndarray | None:
         """A free configuration near ``q`` (within the joint limits), sampled ever wider and the nearest
         (max-norm) of the first radius that has one whose straight joint line from ``q`` touches nothing
         ``q`` does not already touch (:meth:`leaves_cleanly`); None if none within the last radius. A
         start-state 'jiggle': the least motion that gives a planner a start from a configuration in contact.
         Why the line checked: the arm moves along it, and a jiggle of 0.2 rad swept a hand resting on the
-        door it opened into a neighbouring cabinet's open door (kitchen_three)."""
+        door it opened into a neighbouring cabinet's open door (kitchen_three). ``moved_along=False`` for a
+        goal the arm is planned to rather than moved straight to (home's parking place): no line then."""
         rng = np.random.default_rng(seed)
         touching = frozenset(self.checker.colliding_pairs(q))
         for radius in radii:
             nearby = np.clip(q + rng.uniform(-radius, radius, (samples, len(q))), self.robot.lower, self.robot.upper)
             nearest = next((c for c in nearby[np.argsort(np.max(np.abs(nearby - q), axis=1))]
-                            if self.is_free(c) and self.leaves_cleanly(q, c, touching)), None)
+                            if self.is_free(c) and (not moved_along or self.leaves_cleanly(q, c, touching))), None)
             if nearest is not None:
                 return nearest
         return None
