@@ -53,7 +53,7 @@ def find_grasps(world: World, scene: PlanningScene, part: str, config: SearchCon
     """Reachable grasps on ``part``'s handle as the world is now (the planning scene is synced to it)."""
     start = time.perf_counter()
     obj, pt = world.scene.part(part)
-    joints = {name: o.joint_positions() for name, o in world.objects.items()}
+    joints = world.object_joint_positions()
     scene.sync(joints)
     cloud = perceive_part(world, obj.name, pt.handle_link, config=config.cloud)
     obstacles = SceneObstacles(world.scene, joints, scene.config.padding)

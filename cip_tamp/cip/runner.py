@@ -124,16 +124,14 @@ def follow_through(phase: PolicyPhase, policy: Policy, until: JointFraction, max
     no longer satisfies the effect π had just made true. Why the turn-back stop: past β, π acts where its
     training episodes never went (they end at β); the shipped open_door, run on, turned a door it held
     back from 0.83 to 0.62 of its travel (kitchen_two_right seed 8)."""
-    deepest, q_deepest = until.depth(phase.fraction()), phase.loop.world.arm_state()[0]
-    steps = 0
-    while steps < max_steps:
-        depth = until.depth(phase.fraction())
-        if depth >= 0.0 or depth < deepest - slack:
-            break
+    depth = until.depth(phase.fraction())
+    deepest, q_deepest, steps = depth, phase.loop.world.arm_state()[0], 0
+    while steps < max_steps and depth < 0.0 and depth >= deepest - slack:
         result = phase.step(policy(phase.observe()))
         steps += 1
-        if until.depth(phase.fraction()) > deepest:
-            deepest, q_deepest = until.depth(phase.fraction()), phase.loop.world.arm_state()[0]
+        depth = until.depth(phase.fraction())
+        if depth > deepest:
+            deepest, q_deepest = depth, phase.loop.world.arm_state()[0]
         if result.verdict.done and not result.verdict.success:
             break
-    return FollowThrough(steps, q_deepest, until.depth(phase.fraction()) < deepest - slack)
+    return FollowThrough(steps, q_deepest, depth < deepest - slack)

@@ -58,7 +58,7 @@ class Executor:
         self.loop = ControlLoop(world)
         self.profile = load_profile(self.config.motion_profile)
         self.planning_scene = PlanningScene(self.loop.model, world.scene, self.profile.collision,
-                                            self._joint_positions())
+                                            self.world.object_joint_positions())
         self.motions = ArmMotions(self.planning_scene, self.profile)
         self._touches: list[str] = []
         self._released: frozenset[str] = frozenset()  # the part the hand last let go of (contacts.py)
@@ -66,11 +66,8 @@ class Executor:
         self.geometry = PlanGeometry(self.planning_scene, self.profile, self._part, self._sync)
 
     # ---- state -----------------------------------------------------------------------------------
-    def _joint_positions(self) -> dict[str, dict[str, float]]:
-        return {name: o.joint_positions() for name, o in self.world.objects.items()}
-
     def _sync(self) -> None:
-        self.planning_scene.sync(self._joint_positions())
+        self.planning_scene.sync(self.world.object_joint_positions())
 
     def plan(self, goal: Formula) -> Plan:
         """The task plan from the world as it is, its steps ordered so the parts opened first do not block

@@ -69,4 +69,4 @@ def free_arm(loop: ControlLoop, scene: PlanningScene, motions: ArmMotions, seed:
 
 
 def _sync(scene: PlanningScene, world: World) -> None:
-    scene.sync({name: o.joint_positions() for name, o in world.objects.items()})
+    scene.sync(world.object_joint_positions())

@@ -235,6 +235,10 @@ class World:
         obj, pt = self._part(part)
         return obj.joint_state(pt.joint)
 
+    def object_joint_positions(self) -> dict[str, dict[str, float]]:
+        """Every object's joint positions (object → joint → position): what a planning scene syncs to."""
+        return {name: o.joint_positions() for name, o in self.objects.items()}
+
     def set_object_joint(self, part: str, value: float) -> None:
         """Teleport a part's joint (tests and setup only)."""
         obj, pt = self._part(part)
