@@ -136,6 +136,10 @@ def test_bench_composition_json_is_one_object_per_family_with_the_issues_figures
 
 @pytest.mark.slow
 def test_ctrl_c_prints_the_scenes_measured_so_far_and_exits_130():
+    # A suite started as a background job (`make test &`) inherits SIGINT ignored, which a child keeps
+    # across exec, and Python then installs no KeyboardInterrupt handler: the benchmark ran on to the end.
+    # A handler here (not an ignore) becomes the default in the child, as in a terminal.
+    signal.signal(signal.SIGINT, signal.default_int_handler)
     bench = subprocess.Popen([sys.executable, "-m", "cip_tamp.cli.main", "bench", "composition", "--json",
                               "--scenes", "3", "--families", "kitchen_wide"], stdout=subprocess.PIPE,
                              stderr=subprocess.PIPE, text=True)
